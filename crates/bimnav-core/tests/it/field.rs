@@ -1,0 +1,1 @@
+// field, occupancy and metrics oracles (to be written)

@@ -1,0 +1,1 @@
+// search oracles (to be written)
