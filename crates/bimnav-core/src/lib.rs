@@ -27,3 +27,4 @@ pub mod search;
 pub use error::{Error, Result};
 pub use geometry::{Footprint, Ring};
 pub use grid::Grid;
+pub use nalgebra::Point2;
