@@ -1,0 +1,179 @@
+//! The per-cell search table shared by every search, and the path read back from it.
+//!
+//! The table is padded by one blocked cell on every side, so a neighbour lookup never
+//! leaves the array and needs no bounds test on the grid's edge. Padded cell `[i, j]`
+//! (grid row `i`, column `j`) sits at flat index `(i + 1)·(nx + 2) + (j + 1)`.
+//!
+//! Per cell, one byte of flags (with the parent direction in its top three bits) and
+//! one `f64` cost-from-start `g`. The `g` array is zero-initialised, which the allocator
+//! serves with untouched zero pages: a search that explores a small part of a huge grid
+//! pays only for the pages it touches.
+
+use super::cost::EdgeCost;
+use super::moves::{Moves, DI, DJ};
+use super::PathResult;
+use crate::error::{Error, Result};
+use crate::grid::{Grid, DEFAULT_MAX_BYTES};
+
+/// The cell is blocked (or is padding).
+pub(crate) const BLOCKED: u8 = 1;
+/// `g` and the parent direction are set.
+pub(crate) const SEEN: u8 = 2;
+/// SMHA*: the cell is in the anchor queue.
+pub(crate) const OPEN0: u8 = 4;
+/// Expanded (A*, Dijkstra), or expanded by the anchor queue (SMHA* `CLOSED_anchor`).
+pub(crate) const CLOSED: u8 = 8;
+/// SMHA*: expanded by an inadmissible queue (`CLOSED_inad`).
+pub(crate) const CLOSED_INAD: u8 = 16;
+/// The parent direction (the move that reached the cell) is stored in bits 5..8.
+pub(crate) const PARENT_SHIFT: u32 = 5;
+/// The flag bits, below the parent direction.
+pub(crate) const FLAGS: u8 = (1 << PARENT_SHIFT) - 1;
+
+/// Bytes the table needs per grid cell (flags + `g`), before padding.
+pub(crate) const TABLE_BYTES_PER_CELL: u128 = 1 + 8;
+/// Bytes one open-list entry takes; budgeted once per cell and queue.
+pub(crate) const ENTRY_BYTES: u128 = 24;
+
+/// Cells from start to goal, and the direction of the move into each cell after the first.
+pub(crate) type Trace = (Vec<(usize, usize)>, Vec<usize>);
+
+/// Flags and costs of every padded cell.
+#[derive(Debug)]
+pub(crate) struct SearchTable {
+    /// Padded row length, `nx + 2`.
+    pub width: usize,
+    /// Flag byte of each padded cell.
+    pub state: Vec<u8>,
+    /// Cost from the start of each padded cell (valid when `SEEN`).
+    pub g: Vec<f64>,
+}
+
+impl SearchTable {
+    /// Build the table for `blocked` (validated), after checking that the table plus
+    /// `queues` open lists fit in the memory budget.
+    pub fn new(grid: &Grid, blocked: &[bool], queues: usize) -> Result<Self> {
+        grid.check_alloc(TABLE_BYTES_PER_CELL + ENTRY_BYTES * queues as u128, DEFAULT_MAX_BYTES)?;
+        let (ny, nx) = (grid.ny, grid.nx);
+        let width = nx + 2;
+        let cells = width * (ny + 2);
+        let mut state = vec![BLOCKED; cells];
+        for (i, row) in blocked.chunks_exact(nx).enumerate() {
+            let at = (i + 1) * width + 1;
+            for (dst, &b) in state[at..at + nx].iter_mut().zip(row) {
+                *dst = b as u8; // == BLOCKED when blocked
+            }
+        }
+        Ok(SearchTable { width, state, g: vec![0.0; cells] })
+    }
+
+    /// Padded flat index of grid cell `(i, j)`.
+    #[inline(always)]
+    pub fn pid(&self, i: u32, j: u32) -> usize {
+        (i as usize + 1) * self.width + j as usize + 1
+    }
+
+    /// Bit `d` set when the neighbour of padded cell `p` in direction `d` is free.
+    #[inline(always)]
+    pub fn free_bits(&self, p: usize) -> u8 {
+        let w = self.width;
+        let s = &self.state[p - w - 1..p + w + 2];
+        let c = w + 1; // `p` inside the window
+        let f = |k: usize| !s[k] & BLOCKED;
+        f(c + 1) | f(c + w) << 1 | f(c - 1) << 2 | f(c - w) << 3 | f(c + w + 1) << 4 | f(c + w - 1) << 5 | f(c - w - 1) << 6 | f(c - w + 1) << 7
+    }
+
+    /// Record that padded cell `q` was reached with cost `g` by the move `d`.
+    #[inline(always)]
+    pub fn reach(&mut self, q: usize, flags: u8, g: f64, d: u32) {
+        self.g[q] = g;
+        self.state[q] = (flags & FLAGS) | SEEN | ((d as u8) << PARENT_SHIFT);
+    }
+
+    /// Follow parent directions from `goal` back to `start`; returns the cells from start
+    /// to goal and, for each cell after the first, the move that entered it.
+    pub fn trace(&self, start: (usize, usize), goal: (usize, usize)) -> Result<Trace> {
+        let mut cells = vec![goal];
+        let mut dirs = Vec::new();
+        let (mut i, mut j) = goal;
+        let limit = self.state.len();
+        while (i, j) != start {
+            let s = self.state[self.pid(i as u32, j as u32)];
+            if s & SEEN == 0 || dirs.len() > limit {
+                return Err(Error::param("search", format!("internal error: broken parent chain at cell ({i}, {j})")));
+            }
+            let d = (s >> PARENT_SHIFT) as usize;
+            i = (i as i64 - DI[d] as i64) as usize;
+            j = (j as i64 - DJ[d] as i64) as usize;
+            cells.push((i, j));
+            dirs.push(d);
+        }
+        cells.reverse();
+        dirs.reverse();
+        Ok((cells, dirs))
+    }
+
+    /// The path from `start` to `goal` with its cost and length summed in path order.
+    pub fn path<C: EdgeCost>(
+        &self,
+        nx: usize,
+        start: (usize, usize),
+        goal: (usize, usize),
+        moves: &Moves,
+        cost: C,
+        expansions: Vec<u64>,
+    ) -> Result<PathResult> {
+        let (cells, dirs) = self.trace(start, goal)?;
+        let (mut c, mut length) = (0.0, 0.0);
+        for (&(i, j), &d) in cells[1..].iter().zip(&dirs) {
+            c += cost.cost(moves.step[d], i * nx + j);
+            length += moves.step[d];
+        }
+        Ok(PathResult { cells, cost: c, length, expansions })
+    }
+}
+
+/// The answer when start and goal coincide: one cell, cost 0.
+pub(crate) fn trivial(start: (usize, usize), queues: usize) -> PathResult {
+    PathResult { cells: vec![start], cost: 0.0, length: 0.0, expansions: vec![0; queues] }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::search::cost::Uniform;
+
+    #[test]
+    fn padding_and_free_bits() {
+        let g = Grid::new([0.0, 0.0], 1.0, 2, 3).unwrap_or_else(|e| panic!("{e}"));
+        // row 0: free blocked free ; row 1: free free free
+        let b = [false, true, false, false, false, false];
+        let t = SearchTable::new(&g, &b, 1).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(t.width, 5);
+        assert_eq!(t.state.len(), 20);
+        assert_eq!(t.state[t.pid(0, 1)], BLOCKED);
+        // from (0,0): E blocked, N free, W/S padding, NE free, others padding
+        assert_eq!(t.free_bits(t.pid(0, 0)), 0b0001_0010);
+        // from (1,1): E, W, S(0,1 blocked) -> E,W free; S blocked; SW (0,0) free, SE (0,2) free
+        assert_eq!(t.free_bits(t.pid(1, 1)), 0b1100_0101);
+    }
+
+    #[test]
+    fn trace_follows_parents() {
+        let g = Grid::new([0.0, 0.0], 1.0, 3, 3).unwrap_or_else(|e| panic!("{e}"));
+        let mut t = SearchTable::new(&g, &[false; 9], 1).unwrap_or_else(|e| panic!("{e}"));
+        let p = t.pid(0, 0);
+        t.reach(p, 0, 0.0, 0);
+        let q = t.pid(1, 1);
+        t.reach(q, 0, 2f64.sqrt(), 4); // NE from (0,0)
+        let q2 = t.pid(1, 2);
+        t.reach(q2, 0, 2f64.sqrt() + 1.0, 0); // E from (1,1)
+        let m = Moves::new(t.width, 1.0);
+        let r = t.path(3, (0, 0), (1, 2), &m, Uniform, vec![3]).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(r.cells, vec![(0, 0), (1, 1), (1, 2)]);
+        assert!((r.cost - (1.0 + 2f64.sqrt())).abs() < 1e-12);
+        assert_eq!(r.length, r.cost);
+        assert!(t.trace((0, 0), (2, 2)).is_err(), "unseen cell");
+        assert_eq!(trivial((1, 1), 2).expansions, vec![0, 0]);
+    }
+}
