@@ -1,0 +1,428 @@
+"""The navigator: one object that does the paper's whole job.
+
+BIM model -> family-tagged footprints -> backend priors -> prompts fused by
+:class:`bimnav.Belief` -> exponential potential field -> search -> path + metrics.
+
+Geometry is computed once: the occupancy for a round robot and a per-(family, room)
+field model whose distances are cached by the core. A prompt (:meth:`Navigator.tell`)
+only re-weights that model, so replanning after it computes no distance. Objects from
+perception (:meth:`~Navigator.observe`, :meth:`~Navigator.move`, :meth:`~Navigator.forget`)
+touch only the cells within their reach.
+
+Thread safety: every mutation (``tell``, ``update``, ``observe``, ``move``, ``forget``,
+``reset``) holds one lock. ``plan`` takes an immutable snapshot (read-only field and
+occupancy arrays, coefficients, prompt records) under that lock, then searches without it,
+so threads may plan in parallel (the core releases the GIL) and each plan sees one
+consistent state. Two threads planning on one navigator give the same answers as one.
+
+Frames and units: world x/y in metres in the storey's frame; grid arrays ``[row, col] =
+[y, x]``; coefficients in [0, 1]; the field ``G`` is dimensionless.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import threading
+import time
+from dataclasses import asdict, dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from . import grid as _grid
+from ._dynamic import DynamicLayer, as_rings
+from ._errors import InvalidParamsError
+from ._plan import Plan, PromptRecord
+from ._prior_cache import PriorCache, file_digest
+from ._scene import Scene, group_name, load_scene
+
+PLANNERS = ("astar", "mha", "risk")
+
+
+@dataclass(frozen=True)
+class NavParams:
+    """How coefficients become a field and the field becomes a path; chosen once (see
+    docs/navigator.md, "Defaults"), never per prompt.
+
+    - ``mode``: ``"k_rep"`` uses the coefficient p as the paper's k_rep (gain =
+      ``base_gain``·p, reach ``d_max``); ``"d_max"`` uses it as D_max (gain = ``base_gain``,
+      reach p·``d_max``).
+    - ``base_gain``: field value at an object's surface for p = 1 (dimensionless).
+    - ``d_max``: reach of the field, metres (the paper's D_max threshold).
+    - ``decay``: λ in ``exp(-D/λ)``, metres; 1 m is the paper's ``e^-D``.
+    - ``gamma``: edge cost ``s·(1 + γ·G)``; γ·G is the extra cost per metre travelled.
+    - ``kappa``: SMHA*'s inadmissible heuristic ``h0 + κ·G`` (metres); ``None`` = γ·λ,
+      the extra cost of leaving a field of value G that decays over λ.
+    - ``w1``, ``w2``: SMHA* weights; its cost is within ``w1·w2`` of the optimum.
+    - ``cost``: ``"multiplicative"`` (resolution-independent) or ``"additive"``.
+    """
+
+    mode: str = "k_rep"
+    base_gain: float = 1.0
+    d_max: float = 2.0
+    decay: float = 1.0
+    gamma: float = 2.0
+    kappa: float | None = None
+    w1: float = 1.5
+    w2: float = 2.0
+    cost: str = "multiplicative"
+
+    def __post_init__(self) -> None:
+        if self.mode not in ("k_rep", "d_max"):
+            raise InvalidParamsError(f"mode must be 'k_rep' or 'd_max', got {self.mode!r}")
+        for name in ("base_gain", "d_max", "decay", "gamma"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v >= 0) or (name in ("d_max", "decay") and v <= 0):
+                raise InvalidParamsError(f"{name} must be a finite number {'>' if name in ('d_max', 'decay') else '>='} 0, got {v}")
+
+    @property
+    def heuristic_weight(self) -> float:
+        return self.gamma * self.decay if self.kappa is None else self.kappa
+
+
+@dataclass(frozen=True)
+class _Snapshot:
+    version: int
+    field: np.ndarray
+    blocked: np.ndarray
+    footprints: list[Any]
+    native_footprints: Any  # the same, validated once for the core (bimnav.grid.Footprints)
+    coefficients: dict[str, float]
+    room_coefficients: dict[tuple[str, str | None], float]
+    prompts: tuple[PromptRecord, ...]
+
+
+class Navigator:
+    """Plan safe paths in one storey of a building model, steered by prompts.
+
+    ``model``: a file path (anything :func:`bimnav.load` reads), a loaded building, or a
+    storey. ``storey``: name or index (default: the storey with objects nearest elevation 0).
+    ``backend``: ``"embedded"`` (offline), ``"openai:MODEL"``, ``"ollama:MODEL"`` or a
+    backend object. ``resolution`` and ``robot_radius`` in metres; ``slicing`` and
+    ``height`` go to :func:`bimnav.load`. ``params`` (:class:`NavParams`) or keyword
+    overrides such as ``gamma=3.0``. ``relax_authority``: the authority a source needs to
+    lower a coefficient below its prior. ``cache_dir``: where priors are cached (``None``
+    the bimnav cache dir, ``False`` off).
+    """
+
+    def __init__(self, model: Any, storey: str | int | None = None, backend: Any = "embedded", *,
+                 resolution: float = 0.05, robot_radius: float = 0.2, slicing: str = "plane",
+                 height: float = 0.3, margin: float = 0.5, params: NavParams | None = None,
+                 relax_authority: int = 1, context: str | None = None,
+                 cache_dir: str | os.PathLike[str] | bool | None = None,
+                 load_options: dict[str, Any] | None = None, **overrides: Any) -> None:
+        from . import language
+        from .fusion import Belief
+
+        self.params = replace(params or NavParams(), **overrides)
+        if not (np.isfinite(robot_radius) and robot_radius >= 0):
+            raise InvalidParamsError(f"robot_radius must be a finite number >= 0 metres, got {robot_radius}")
+        self.robot_radius = float(robot_radius)
+        self.scene: Scene = load_scene(model, storey, resolution=resolution, margin=margin, slicing=slicing,
+                                       height=height, load_options=load_options or {})
+        self.grid = self.scene.grid
+        self.backend = language.get_backend(backend)
+        self.context = context or self.scene.context()
+        self._lock = threading.RLock()
+        self._version = 0
+        self._snapshot: _Snapshot | None = None
+        self._last: dict[tuple[Any, ...], Any] = {}
+        self._prompts: list[PromptRecord] = []
+
+        p = self.params
+        self._static_blocked = self.scene.occupancy(self.robot_radius)
+        self._static_fps = _grid.Footprints(self.scene.footprints)
+        # Distances, once: one field-model group per (family, room) pair.
+        self._model = self.grid.field_model(self._static_fps, self.scene.group_names, d_max=p.d_max, decay=p.decay)
+        self._groups: dict[tuple[str, str | None], str] = dict(self.scene.groups)
+        self._dynamic = DynamicLayer(self.grid, self.robot_radius)
+        self._ids = itertools.count(1)
+        path = self.scene.path
+        self._prior_cache = PriorCache(cache_dir, file_digest(path) if path else None)
+        self.priors: dict[str, float] = self._prior_cache.get(self.backend, self.scene.families, self.context)
+        self.relax_authority = relax_authority
+        self.belief = Belief(dict(self.priors), relax_authority=relax_authority)
+        self._blocked = self._static_blocked.copy()
+        self._field = np.zeros(self.grid.shape)
+        self._coefs: dict[tuple[str, str | None], float] = {}
+        self._stale = True  # the field needs a re-weight before the next snapshot
+
+    # ------------------------------------------------------------------ state
+    @property
+    def families(self) -> list[str]:
+        """Families present (static and observed), in first-seen order."""
+        return list(self.priors)
+
+    @property
+    def coefficients(self) -> dict[str, float]:
+        """Posterior danger per family, in [0, 1]."""
+        with self._lock:
+            return self._snap().coefficients
+
+    @property
+    def field(self) -> np.ndarray:
+        """The current potential field, (ny, nx), read-only."""
+        with self._lock:
+            return self._snap().field
+
+    @property
+    def blocked(self) -> np.ndarray:
+        """The current occupancy for the robot (static and observed), (ny, nx) bool, read-only."""
+        with self._lock:
+            return self._snap().blocked
+
+    @property
+    def footprints(self) -> list[Any]:
+        """Every obstacle footprint now: the storey's, then the observed ones (world metres)."""
+        with self._lock:
+            return list(self._snap().footprints)
+
+    @property
+    def prompts(self) -> tuple[PromptRecord, ...]:
+        with self._lock:
+            return tuple(self._prompts)
+
+    def _coefficient(self, family: str, room: str | None) -> float:
+        coef = getattr(self.belief, "coefficient", None)
+        if coef is not None:
+            return float(coef(family, room))
+        return float(self.belief.posterior[family])
+
+    def _room_coefficients(self) -> dict[tuple[str, str | None], float]:
+        keys = dict.fromkeys(self._groups)
+        keys.update(dict.fromkeys((f, None) for f in self.priors))
+        return {k: self._coefficient(*k) for k in keys}
+
+    def _weights(self, coef: float) -> tuple[float, float]:
+        """(gain, d_max) of an object whose (family, room) coefficient is ``coef``."""
+        p = self.params
+        return (p.base_gain * coef, p.d_max) if p.mode == "k_rep" else (p.base_gain, coef * p.d_max)
+
+    def _reweight(self) -> None:
+        """Evaluate the cached field model for the current coefficients (no distances)."""
+        coefs = self._room_coefficients()
+        weights = {group: self._weights(coefs[key]) for key, group in self._groups.items()}
+        field = self._model.evaluate({g: w[0] for g, w in weights.items()}, {g: w[1] for g, w in weights.items()})
+        self._field = np.array(field, dtype=np.float64, order="C", copy=True)
+        self._coefs = coefs
+        self._stale = False
+
+    def _apply(self, obj: Any, sign: float) -> None:
+        """Add (+1) or subtract (-1) one observed object's field, within its reach only."""
+        if self._stale:
+            return  # the next re-weight covers it
+        gain, d_max = self._weights(self._coefs[(obj.family, obj.room)])
+        self._model.apply(obj.model_id, self._field, gain, d_max, sign)
+
+    def _reblock(self, obj: Any) -> None:
+        """Refresh the occupancy on one observed object's window."""
+        rows, cols = obj.rows, obj.cols
+        self._blocked[rows, cols] = self._static_blocked[rows, cols] | (self._dynamic.count[rows, cols] > 0)
+
+    def _snap(self) -> _Snapshot:
+        """The current state as read-only copies, rebuilt only after a mutation."""
+        snap = self._snapshot
+        if snap is not None and snap.version == self._version:
+            return snap
+        if self._stale:
+            self._reweight()
+        field, blocked = self._field.copy(), self._blocked.copy()
+        field.setflags(write=False)
+        blocked.setflags(write=False)
+        post = self.belief.posterior
+        fps = self.scene.footprints + self._dynamic.footprints()
+        native = _grid.Footprints(fps) if self._dynamic.objects else self._static_fps
+        snap = _Snapshot(self._version, field, blocked, fps, native, {f: float(post[f]) for f in self.priors}, dict(self._coefs), tuple(self._prompts))
+        self._snapshot = snap
+        return snap
+
+    def _bump(self, reweight: bool = False) -> None:
+        self._version += 1
+        self._stale = self._stale or reweight
+
+    # ---------------------------------------------------------------- prompts
+    def tell(self, prompt: str, *, source: str | None = None, authority: int = 0, reliability: float = 1.0) -> PromptRecord:
+        """Fuse one plain-language prompt. ``authority`` (an integer level) decides whether
+        it may relax coefficients below their priors; ``reliability`` in [0, 1] scales its
+        evidence. Asks the backend (this is the only slow part); re-weights the cached field
+        model (no distance is computed). Returns the record that ``Plan.explain`` shows."""
+        if not isinstance(prompt, str) or not prompt.strip():
+            raise InvalidParamsError("prompt must be a non-empty string")
+        if not (0.0 <= reliability <= 1.0):
+            raise InvalidParamsError(f"reliability must be in [0, 1], got {reliability}")
+        with self._lock:
+            before = self._room_coefficients()
+            ev = self.belief.tell(prompt, backend=self.backend, source=source, reliability=reliability, authority=authority)
+            return self._record(prompt, source, authority, reliability, ev, before)
+
+    def update(self, evidence: dict[str, float], *, source: str | None = None, authority: int = 0,
+               reliability: float = 1.0) -> PromptRecord:
+        """Fuse evidence given directly as ``{family: e}`` (e in [0, 1], 0.5 neutral)."""
+        with self._lock:
+            before = self._room_coefficients()
+            self.belief.update(dict(evidence), reliability=reliability, authority=authority)
+            return self._record("<direct evidence>", source, authority, reliability, evidence, before)
+
+    def _record(self, prompt: str, source: str | None, authority: int, reliability: float, ev: Any,
+                before: dict[tuple[str, str | None], float]) -> PromptRecord:
+        after = self._room_coefficients()
+        by_family = getattr(ev, "by_family", ev) if ev is not None else {}
+        rec = PromptRecord(prompt, source, int(authority), float(reliability),
+                           {f: float(v) for f, v in dict(by_family or {}).items()},
+                           tuple(getattr(ev, "rooms", ()) or ()), getattr(ev, "confidence", None),
+                           {k: (before.get(k, v), v) for k, v in after.items()})
+        self._prompts.append(rec)
+        self._bump(reweight=True)
+        return rec
+
+    def reset(self) -> None:
+        """Forget every prompt: coefficients go back to the priors. Observed objects stay."""
+        from .fusion import Belief
+
+        with self._lock:
+            self.belief = Belief(dict(self.priors), relax_authority=self.relax_authority)
+            self._prompts.clear()
+            self._bump(reweight=True)
+
+    # ------------------------------------------------------- dynamic obstacles
+    def observe(self, family: str, footprint: Any, id: str | None = None, room: str | None = None) -> str:
+        """Add an object seen by perception (not in the BIM). Its distances are computed
+        once, within its reach, and its field and occupancy are added on those cells only.
+        An unseen ``family`` gets its prior from the backend now, and the prompts told so
+        far are applied to it. ``room`` defaults to the room containing the footprint's
+        centroid. ``footprint`` is an (N, 2) ring or a list of rings, world metres.
+        Returns the object's id."""
+        rings = as_rings(footprint)
+        with self._lock:
+            key = str(id) if id is not None else self._new_id()
+            if key in self._dynamic.objects:
+                raise InvalidParamsError(f"an observed object with id {key!r} exists; use move() or forget()")
+            if family not in self.priors:
+                self._add_family(family)
+            self._insert(key, family, room if room is not None else self.scene.room_of(rings), rings)
+            self._bump()
+            return key
+
+    def move(self, id: str, footprint: Any) -> None:
+        """Replace an observed object's footprint (world metres); its family stays, and its
+        room follows the footprint unless it was given explicitly."""
+        rings = as_rings(footprint)
+        with self._lock:
+            old = self._get(id)
+            auto = old.room == self.scene.room_of(list(old.rings))
+            self._delete(id)
+            self._insert(id, old.family, self.scene.room_of(rings) if auto else old.room, rings)
+            self._bump()
+
+    def forget(self, id: str) -> None:
+        """Remove an observed object: its field and occupancy go, on its cells only."""
+        with self._lock:
+            self._get(id)
+            self._delete(id)
+            self._bump()
+
+    @property
+    def observed(self) -> dict[str, str]:
+        """``{id: family}`` of the observed objects."""
+        with self._lock:
+            return {k: o.family for k, o in self._dynamic.objects.items()}
+
+    def _new_id(self) -> str:
+        while True:
+            key = f"obs{next(self._ids)}"
+            if key not in self._dynamic.objects:
+                return key
+
+    def _get(self, id: str) -> Any:
+        try:
+            return self._dynamic.objects[id]
+        except KeyError:
+            raise InvalidParamsError(f"no observed object with id {id!r}; observed: {sorted(self._dynamic.objects)}") from None
+
+    def _insert(self, key: str, family: str, room: str | None, rings: list[np.ndarray]) -> None:
+        pair = (family, room)
+        new_group = pair not in self._groups
+        group = self._groups.setdefault(pair, group_name(family, room))
+        obj = self._dynamic.add(key, family, room, group, rings, self._model)
+        if new_group:
+            self._stale = True  # a new (family, room) pair: its coefficient is not cached yet
+        self._apply(obj, +1.0)
+        self._reblock(obj)
+
+    def _delete(self, key: str) -> None:
+        obj = self._dynamic.objects[key]
+        self._apply(obj, -1.0)  # before the model forgets its distances
+        self._dynamic.remove(key, self._model)
+        self._reblock(obj)
+
+    def _add_family(self, family: str) -> None:
+        prior = float(self.backend.prior([family], context=self.context)[family])
+        self.priors[family] = prior
+        add = getattr(self.belief, "add_family", None)
+        if add is not None:
+            add(family, prior)
+        else:  # rebuild the belief with the new family and replay the prompts' evidence
+            from .fusion import Belief
+
+            self.belief = Belief(dict(self.priors), relax_authority=self.relax_authority)
+            for rec in self._prompts:
+                self.belief.update(rec.evidence, reliability=rec.reliability, authority=rec.authority)
+        for rec in self._prompts:  # what earlier prompts say about the new family
+            if rec.prompt == "<direct evidence>":
+                continue
+            ev = self.backend.evidence(rec.prompt, families=[family], current={family: prior}, rooms=list(rec.rooms))
+            e = dict(getattr(ev, "by_family", ev)).get(family)
+            if e is not None:
+                self.belief.update({family: float(e)}, reliability=rec.reliability, authority=rec.authority)
+        self._stale = True
+
+    # --------------------------------------------------------------- planning
+    def plan(self, start: tuple[float, float], goal: tuple[float, float], planner: str = "mha", *,
+             snap: float | None = None, max_expansions: int = 0, cancel: Any = None) -> Plan:
+        """Plan from ``start`` to ``goal`` (world metres).
+
+        ``planner``: ``"astar"`` the baseline shortest path (the field is ignored, γ = 0);
+        ``"mha"`` shared Multi-Heuristic A* on the field cost (the paper's planner; cost
+        within w1·w2 of the optimum); ``"risk"`` A* on the field cost ``s·(1 + γ·G)``,
+        optimal for it. ``snap`` (metres) moves a blocked start or goal to the nearest
+        free cell within that distance. Raises :class:`bimnav.PlanningError` subclasses.
+        """
+        if planner not in PLANNERS:
+            raise InvalidParamsError(f"planner must be one of {', '.join(PLANNERS)}, got {planner!r}")
+        with self._lock:
+            s = self._snap()
+        p = self.params
+        t0 = time.perf_counter()
+        kwargs: dict[str, Any] = dict(blocked=s.blocked, snap=snap, max_expansions=max_expansions, cancel=cancel)
+        if planner == "astar":
+            path = self.grid.plan(tuple(start), tuple(goal), planner="astar", gamma=0.0, **kwargs)
+        else:
+            kwargs.update(field=s.field, gamma=p.gamma, cost=p.cost)
+            if planner == "mha":
+                kwargs.update(w1=p.w1, w2=p.w2, kappa=p.heuristic_weight)
+            path = self.grid.plan(tuple(start), tuple(goal), planner="astar" if planner == "risk" else "mha", **kwargs)
+        seconds = time.perf_counter() - t0
+        return self._result(path, s, start, goal, planner, seconds)
+
+    def _result(self, path: Any, s: _Snapshot, start: Any, goal: Any, planner: str, seconds: float) -> Plan:
+        points = np.asarray(path.points, dtype=float)
+        cells = np.asarray(path.cells)
+        fps = s.native_footprints
+        mdo = float(_grid.clearance(points, fps)) if s.footprints else float("inf")
+        mean_c = float(np.mean(_grid.vertex_clearances(points, fps))) if s.footprints else float("inf")
+        key = (tuple(map(float, start)), tuple(map(float, goal)))
+        plan = Plan(points, cells, key[0], key[1], planner, float(path.length), mdo, float(path.cost),
+                    float(_grid.field_integral(self.grid, s.field, cells)), mean_c,
+                    tuple(int(e) for e in path.expansions), dict(s.coefficients), dict(s.room_coefficients),
+                    dict(self.priors), s.prompts, asdict(self.params), seconds)
+        with self._lock:
+            prev = self._last.get(key)
+            self._last[key] = plan.summary()
+        return replace(plan, previous=prev) if prev is not None else plan
+
+    def __repr__(self) -> str:
+        ny, nx = self.grid.shape
+        return (f"Navigator({self.scene.name!r}, {len(self.scene.footprints)} objects, {len(self.priors)} families, "
+                f"grid {ny}x{nx} at {self.grid.resolution} m, {len(self._prompts)} prompts, "
+                f"{len(self._dynamic.objects)} observed)")
