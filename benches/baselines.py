@@ -3,9 +3,10 @@
 Field (``G = Σ_k gain_k · exp(-D_k/λ) · [D_k < d_max]``):
 
 * :func:`field_windowed_edt`: scipy ``distance_transform_edt`` on a window (object bbox +
-  d_max) around each object. The object is rasterised to the cells whose centre lies inside it
-  and the distance is measured between cell centres, so it is **pixel-quantised and only
-  approximate** (error up to about one cell, plus cells flipping across the d_max cut).
+  d_max) around each object. The object is rasterised (Pillow's polygon fill) and the distance
+  is measured between cell centres, so it is **pixel-quantised and only
+  approximate** (errors of about a cell, more where thin parts fall between cell centres, and
+  cells flipping across the d_max cut).
 * :func:`field_full_edt`: the same, but one EDT over the whole grid per object.
 * :func:`field_shapely`: exact distances with ``shapely.distance`` from every cell centre in
   each object's window: the same result as bimnav, the reference for errors.
@@ -49,7 +50,7 @@ class PreparedObject:
     """One footprint with its shapely polygon, bounding box and raster (prepared once, outside
     any timing: the competitors get their geometry for free, as bimnav gets a Footprints)."""
 
-    __slots__ = ("poly", "bbox")
+    __slots__ = ("poly", "bbox", "ring")
 
     def __init__(self, ring: np.ndarray) -> None:
         import shapely
@@ -58,6 +59,7 @@ class PreparedObject:
         self.poly = Polygon(ring)
         shapely.prepare(self.poly)
         self.bbox = ring.min(axis=0).tolist() + ring.max(axis=0).tolist()
+        self.ring = ring.tolist()
 
 
 def prepare(footprints: Sequence[np.ndarray]) -> list[PreparedObject]:
@@ -82,18 +84,22 @@ def _centres(i0: int, i1: int, j0: int, j1: int, origin, r: float):
 
 
 def _raster(obj: PreparedObject, i0: int, i1: int, j0: int, j1: int, origin, r: float) -> np.ndarray:
-    """Cells of the window ``[i0:i1, j0:j1]`` whose centre is inside or on the polygon.
-
-    Only the object's own bbox is tested. A sliver that covers no cell centre is given the
-    cell containing its representative point, so that it still has a raster."""
-    import shapely
+    """The object's cells in the window ``[i0:i1, j0:j1]``, rasterised with Pillow's polygon
+    fill (the fastest rasteriser at hand; Pillow comes with matplotlib) on the object's bbox.
+    A sliver that covers no cell is given the cell containing its representative point, so
+    that it still has a raster."""
+    from PIL import Image, ImageDraw
 
     mask = np.zeros((i1 - i0, j1 - j0), dtype=bool)
     bi0, bi1, bj0, bj1 = _window(obj.bbox, 0.0, origin, r, (10**9, 10**9))
     bi0, bi1, bj0, bj1 = max(bi0, i0), min(bi1, i1), max(bj0, j0), min(bj1, j1)
     if bi1 > bi0 and bj1 > bj0:
-        X, Y = _centres(bi0, bi1, bj0, bj1, origin, r)
-        mask[bi0 - i0 : bi1 - i0, bj0 - j0 : bj1 - j0] = shapely.intersects_xy(obj.poly, X, Y)
+        img = Image.new("1", (bj1 - bj0, bi1 - bi0))
+        # pixel (col, row) of the image is cell [bi0 + row, bj0 + col]; Pillow puts pixel
+        # centres at integer coordinates
+        ring = [((x - origin[0]) / r - 0.5 - bj0, (y - origin[1]) / r - 0.5 - bi0) for x, y in obj.ring]
+        ImageDraw.Draw(img).polygon(ring, fill=1)
+        mask[bi0 - i0 : bi1 - i0, bj0 - j0 : bj1 - j0] = np.asarray(img, dtype=bool)
     if not mask.any():
         p = obj.poly.representative_point()
         i = min(max(int((p.y - origin[1]) // r), i0), i1 - 1)

@@ -307,7 +307,7 @@ def run_field(sizes, counts, quick: bool, bim: dict, bim1: dict | None, results:
     notes = [
         f"d_max {D_MAX} m, decay λ = {DECAY} m, 0.05 m cells; objects: boxes and non-convex stars 0.2–2 m across, gains in [0.2, 1].",
         "bimnav = default rayon pool (all cores of this machine); 1T = RAYON_NUM_THREADS=1 subprocess. ×win = windowed EDT time / bimnav time.",
-        "Windowed and full-grid EDT are pixel-quantised (object rasterised to the cells whose centre is inside it, distance between cell centres): "
+        "Windowed and full-grid EDT are pixel-quantised (object rasterised with Pillow's polygon fill, distance between cell centres): "
         "approximate. Windowed EDT vs exact ("
         + (errors.get("case", "n/a")) + f"): max |ΔG| = {errors.get('edt_field_max_abs', float('nan')):.3f}, "
         f"99th pct |ΔG| = {errors.get('edt_field_p99_abs', float('nan')):.3f}, max |ΔD| = {errors.get('edt_dist_max_abs_m', float('nan')):.3f} m "
