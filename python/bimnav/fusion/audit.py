@@ -12,7 +12,6 @@ from typing import Any, Iterable
 
 APPLIED = "applied"
 IGNORED = "ignored: authority"
-PARTLY = "partly ignored: authority"
 
 
 @dataclass(frozen=True)
@@ -28,7 +27,8 @@ class AuditRecord:
         before, after: the coefficient's posterior just before and after.
         delta_logodds, delta_p: ``logit(after) - logit(before)`` and ``after - before``.
         raw_logodds: the change without the authority rule.
-        status: "applied", "ignored: authority" or "partly ignored: authority".
+        status: "applied", or "ignored: authority" (lowering evidence from a source below
+            ``relax_authority``: it changed nothing).
         backend: the backend fingerprint, or "direct".
         confidence: the backend's confidence in the evidence.
     """
@@ -52,7 +52,7 @@ class AuditRecord:
 
     @property
     def ignored(self) -> bool:
-        """True when the authority rule removed all of this record's effect."""
+        """True when the authority rule dropped this record."""
         return self.status == IGNORED
 
     def to_dict(self) -> dict[str, Any]:

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
 from . import rules
-from .audit import APPLIED, IGNORED, PARTLY, AuditRecord, table
+from .audit import APPLIED, IGNORED, AuditRecord, table
 
 #: Authority of common site roles, used when ``tell``/``update`` get a source but no authority.
 DEFAULT_ROLES: dict[str, int] = {"visitor": 0, "worker": 0, "user": 0, "operator": 1,
@@ -29,8 +29,10 @@ class Belief:
 
     Args:
         priors: ``{family: p}`` in [0, 1], e.g. from ``backend.prior(...)``.
-        relax_authority: evidence that lowers a coefficient counts only from sources whose
-            authority is at least this ("caution is free, relaxing needs authority").
+        relax_authority: evidence that lowers a coefficient (e < 0.5) counts only from
+            sources whose authority is at least this; from others it is ignored and audited as
+            such ("caution is free, relaxing needs authority"). See
+            :func:`bimnav.fusion.rules.with_authority`.
         method: "odds" (default, closed form), "paper" (Eq. 5 with constant ``c``) or "beta"
             (pseudo-counts ``n0``, ``k``); see :mod:`bimnav.fusion.rules`.
         rooms: room names prompts may target (passed to the backend).
@@ -52,7 +54,7 @@ class Belief:
         0.973
         >>> _ = b.update({"Grinder": 0.01}, source="worker", authority=0)   # may not relax
         >>> round(b.posterior["Grinder"], 3), b.audit[-1].status
-        (0.973, 'partly ignored: authority')
+        (0.973, 'ignored: authority')
     """
 
     def __init__(self, priors: Mapping[str, float], relax_authority: int = 1,
@@ -156,9 +158,7 @@ class Belief:
                     continue  # no information: nothing to audit
                 d, raw = rules.logit(after) - rules.logit(before), (
                     rules.logit(raw_after) - rules.logit(raw_before))
-                status = APPLIED
-                if not ok and raw < 0 and abs(d) < abs(raw) * 0.999:
-                    status = IGNORED if abs(d) < 1e-9 else PARTLY
+                status = IGNORED if not ok and e < 0.5 else APPLIED
                 rec = AuditRecord(index, prompt, source, authority, reliability, fam, room,
                                   float(e), before, after, d, after - before, raw, status,
                                   backend, confidence)

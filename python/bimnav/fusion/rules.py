@@ -69,12 +69,12 @@ def fuse_odds(prior: float, evidence: Iterable[tuple[float, float]]) -> float:
 def fuse_paper(prior: float, evidence: Iterable[tuple[float, float]],
                c: float | None = None) -> float:
     """The paper's Eq. 5 applied in order; ``c`` = P(E|¬H)P(¬H) (None: 1 − P(E|H) form)."""
-    p = min(1.0 - EPS, max(EPS, prior))
+    tiny = 1e-12
+    p = min(1.0 - tiny, max(tiny, prior))
     for e, r in evidence:
         er = temper(e, r)
         denom_rest = (1.0 - er) * (1.0 - p) if c is None else c
-        p = er * p / (er * p + denom_rest)
-        p = min(1.0 - EPS, max(EPS, p))
+        p = min(1.0 - tiny, max(tiny, er * p / (er * p + denom_rest)))
     return p
 
 
@@ -116,15 +116,14 @@ def with_authority(method: str, prior: float, evidence: Sequence[tuple[float, fl
                    **params: float | None) -> float:
     """Posterior under "caution is free, relaxing needs authority".
 
-    ``evidence`` items are ``(e, r, authorised)``. The posterior is the larger of the fusion
-    of everything and the fusion of the authorised items alone, so unauthorised evidence can
-    raise a coefficient, or take back unauthorised caution, but never bring it below what
-    authorised sources alone give. For ``odds`` this is
-    ``logit(prior) + A + max(0, U)`` with A, U the authorised and unauthorised sums.
+    ``evidence`` items are ``(e, r, authorised)``. An unauthorised item counts only if it
+    raises danger (e > 0.5); one that would lower it is dropped. For ``odds`` this is
+    ``logit(prior) + A + U⁺``, with A the sum over authorised items and U⁺ over unauthorised
+    raising ones, so no low-authority source can bring a coefficient below what authorised
+    sources alone give (and so not below the prior unless someone with authority relaxed it).
+    Dropping, rather than letting low-authority relaxations cancel low-authority warnings,
+    keeps the rule order-independent and means a flood of "everything is fine" from one
+    source cannot pre-empt the next person's warning.
     """
-    everything = [(e, r) for e, r, _ in evidence]
-    trusted = [(e, r) for e, r, ok in evidence if ok]
-    all_p = fuse(method, prior, everything, **params)  # type: ignore[arg-type]
-    if len(trusted) == len(everything):
-        return all_p
-    return max(all_p, fuse(method, prior, trusted, **params))  # type: ignore[arg-type]
+    kept = [(e, r) for e, r, ok in evidence if ok or e > 0.5]
+    return fuse(method, prior, kept, **params)  # type: ignore[arg-type]

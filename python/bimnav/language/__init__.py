@@ -71,7 +71,9 @@ def get_backend(spec: Any = None, **kwargs: Any) -> Backend:
                 raise ValueError("'ollama:' needs a model name, e.g. 'ollama:llama3.1'")
             kwargs.setdefault("base_url", OLLAMA_BASE_URL)
             kwargs.setdefault("api_key", "ollama")
-            return OpenAI(model=model, **kwargs)
+            llm = OpenAI(model=model, **kwargs)
+            llm.name = f"ollama:{model}"
+            return llm
         raise ValueError(f"unknown language backend {spec!r}: use 'embedded', 'fixed', "
                          "'openai:MODEL' or 'ollama:MODEL', or pass a backend object")
     if all(hasattr(spec, a) for a in ("prior", "evidence")):
