@@ -181,3 +181,15 @@ def test_fingerprint_and_batch(backend):
     assert backend.fingerprint.startswith("embedded:all-MiniLM-L6-v2@53aa51172d14")
     batch = backend.evidence_batch(["Watch out", "The hall is clear"], ["Robot"])
     assert batch[0].by_family["Robot"] > 0.5 > batch[1].by_family["Robot"]
+
+
+def test_fresh_prompts_written_after_the_lexicon(backend):
+    """prompts_fresh.jsonl was written after the cue lexicon, with no tuning on it except the
+    statement rule (see docs/language.md): the bar is lower, and confident answers must be right."""
+    data = load(HERE / "data" / "prompts_fresh.jsonl")
+    assert accuracy(backend, data) >= 0.6
+    for rec in (r for r in data if r["direction"] in (1, -1)):
+        ev = backend.evidence(rec["prompt"], FAMILIES)
+        if not ev.low_confidence:
+            assert sign_ok(backend, rec), rec["prompt"]
+    assert neutral_movement(backend, data) < 0.1

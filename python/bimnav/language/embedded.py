@@ -7,9 +7,11 @@
   :data:`~bimnav.language.anchors.POLARITY_PAIRS` (dangerous minus safe), scaled so that the
   dangerous anchors project to +1 and the safe ones to -1;
 - *cue sum* ``L`` of :mod:`~bimnav.language.polarity` (lexicon, negation, intensifiers);
-- ``danger = tanh(1.1·L + 0.3·A·min(1, |L|))`` when the prompt has cues. Without cues the axis
-  alone speaks, damped (``0.35·tanh(A/2)``) and only when ``|A| > 1.5``: the encoder by itself
-  is not reliable enough to move coefficients on a plain instruction. A dead zone
+- ``danger = tanh(1.1·L + 0.3·A·min(1, |L|))`` when the prompt has cues. Without cues, a plain
+  task instruction ("Count the tables") gets 0; a statement ("The grinders are unplugged")
+  gets a weak nudge from the axis alone, ``0.35·tanh(1.5·A)``, bounded so that it moves a
+  coefficient by less than the neutral-prompt bar, and flagged low-confidence: the encoder
+  by itself is right on the direction of such statements only about 4 times in 5. A dead zone
   (:data:`DEAD_ZONE`) then maps small values to exactly "no information".
 
 **Evidence** per family: ``e = 0.5 + 0.48·danger·w``. A family named in a clause takes that
@@ -37,7 +39,7 @@ import numpy as np
 from . import anchors
 from .cache import cached_array
 from .encoder import Encoder
-from .polarity import Cue, clause_cues, split_clauses
+from .polarity import Cue, clause_cues, is_instruction, split_clauses
 from .protocol import Evidence, clamp
 from .targeting import Match, Targeter, humanise, phrases, words
 
@@ -120,11 +122,11 @@ class Embedded:
         return np.where(r > 0, r / self._pos, r / self._neg)
 
     @staticmethod
-    def direction(cue_sum: float, axis: float) -> float:
+    def direction(cue_sum: float, axis: float, instruction: bool = False) -> float:
         """Combine the cue sum and the axis score into ``danger`` in [-1, 1]."""
         a = float(np.clip(axis, -2.0, 2.0))
         if cue_sum == 0.0:
-            return 0.35 * math.tanh(a / 2.0) if abs(a) > 1.5 else 0.0
+            return 0.0 if instruction else 0.35 * math.tanh(1.5 * a)
         return math.tanh(1.1 * cue_sum + 0.3 * a * min(1.0, abs(cue_sum)))
 
     @staticmethod
@@ -132,9 +134,10 @@ class Embedded:
         return math.copysign(max(0.0, abs(d) - DEAD_ZONE) / (1.0 - DEAD_ZONE), d)
 
     @staticmethod
-    def confidence(cue_sum: float, axis: float) -> float:
+    def confidence(cue_sum: float, axis: float, instruction: bool = False) -> float:
+        """In [0, 1]: cue strength, and whether the axis agrees (see the module docstring)."""
         if cue_sum == 0.0:
-            return 0.35 if abs(axis) > 1.5 else 0.7
+            return 0.7 if instruction else 0.35
         agree = math.copysign(1.0, cue_sum) == math.copysign(1.0, axis) or abs(axis) < 0.2
         return round((0.55 if agree else 0.3) + 0.4 * math.tanh(abs(cue_sum)), 3)
 
@@ -167,16 +170,17 @@ class Embedded:
         own = _attribute(matches, clauses)
         general = sum(c.weight for i, (_, cues) in enumerate(clauses)
                       if not any(i in own_i for own_i in own.values()) for c in cues)
-        danger = self.direction(total, axis)
+        instr = is_instruction(prompt)
+        danger = self.direction(total, axis, instr)
         by_family = {}
         for fam in families:
             m = next((x for x in matches if x.name == fam), None)
             if m is not None:
                 mine = sum(c.weight for i in own[fam] for c in clauses[i][1])
-                d = self.direction(mine + general, axis)
+                d = self.direction(mine + general, axis, instr)
                 w = m.strength
             else:
-                d = self.direction(general, axis) if matches else danger
+                d = self.direction(general, axis, instr) if matches else danger
                 w = SPILL if matches else 0.55 + 0.45 * hazard[fam]
             by_family[fam] = round(clamp(0.5 + _GAIN * self._dead_zone(d) * w, 0.02), 4)
         room_hits = self.targeter.rooms(prompt, rooms)
@@ -184,7 +188,7 @@ class Embedded:
         notes += [f"targets {m.name} via {m.how} '{m.phrase}'" for m in matches + room_hits]
         notes.append(f"axis={axis:+.2f} cues={total:+.2f} danger={danger:+.2f}")
         return Evidence(by_family=by_family, rooms=[m.name for m in room_hits],
-                        confidence=self.confidence(total, axis),
+                        confidence=self.confidence(total, axis, instr),
                         targets=[m.name for m in matches], danger=round(danger, 4),
                         notes=notes, prompt=prompt, backend=self.fingerprint)
 

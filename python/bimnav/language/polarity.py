@@ -88,6 +88,11 @@ INTENSIFIERS = {"very": 1.3, "extremely": 1.5, "incredibly": 1.5, "really": 1.3,
 DIMINISHERS = {"slightly": 0.5, "somewhat": 0.6, "fairly": 0.8, "mildly": 0.6,
                "a bit": 0.6, "a little": 0.6, "might": 0.8, "may": 0.8, "possibly": 0.7}
 HEDGES = {"whether": 0.3, "if": 0.3}
+#: Verbs that open a plain task instruction ("Go to the kitchen", "Count the tables").
+TASK_VERBS = set("""go move drive walk head navigate return come follow take bring carry
+deliver fetch pick drop collect count measure inspect scan check look photograph record note
+report find map survey visit open close wait stop park charge dock patrol explore search
+locate read write list show tell send call meet start finish clean monitor track""".split())
 NEG_SCOPE = 5
 _PHRASE_LEN = 3  # longest multi-word cue
 
@@ -190,6 +195,14 @@ def clause_cues(clause: str, exclaimed: bool) -> list[Cue]:
             cue.weight *= hedge
             cue.notes.append("hedged")
     return cues
+
+
+def is_instruction(text: str) -> bool:
+    """True when ``text`` opens with a task verb ("Please go to ..."): a plain instruction."""
+    toks = _tokens(text)
+    while toks and toks[0] in {"please", "now", "then", "next", "first", "robot", "ok", "okay"}:
+        toks = toks[1:]
+    return bool(toks) and toks[0] in TASK_VERBS
 
 
 def lexical_score(text: str) -> LexicalScore:
