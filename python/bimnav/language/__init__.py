@@ -25,17 +25,21 @@ from typing import Any
 from . import templates
 from .errors import LanguageError, LLMReplyError, LLMServerError, ModelNotInstalledError
 from .fixed import Fixed
-from .openai import OLLAMA_BASE_URL, OpenAI
 from .protocol import Backend, Evidence
 from .reliability import PAPER_PROMPTS, ReliabilityResult, reliability
 
 
-def __getattr__(name: str) -> Any:
-    if name == "Embedded":  # numpy encoder: loaded on first use only
-        from .embedded import Embedded
+OLLAMA_BASE_URL = "http://127.0.0.1:11434/v1"
+_LAZY = {"Embedded": "embedded", "OpenAI": "openai"}  # loaded on first use (tokenizers, httpx)
 
-        globals()["Embedded"] = Embedded
-        return Embedded
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
+        globals()[name] = value
+        return value
     raise AttributeError(f"module 'bimnav.language' has no attribute {name!r}")
 
 
@@ -64,6 +68,8 @@ def get_backend(spec: Any = None, **kwargs: Any) -> Backend:
         kind, _, model = spec.partition(":")
         if kind == "fixed" and not model:
             return Fixed(**kwargs)
+        from .openai import OpenAI
+
         if kind == "openai":
             return OpenAI(model=model or None, **kwargs)
         if kind == "ollama":

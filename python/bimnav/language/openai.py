@@ -42,7 +42,7 @@ log = logging.getLogger("bimnav.language")
 
 DEFAULT_BASE_URL = "https://api.openai.com/v1"
 DEFAULT_MODEL = "gpt-4o-mini"
-OLLAMA_BASE_URL = "http://127.0.0.1:11434/v1"
+OLLAMA_BASE_URL = "http://127.0.0.1:11434/v1"  # also bimnav.language.OLLAMA_BASE_URL
 _RETRY_STATUS = {408, 409, 425, 429, 500, 502, 503, 504}
 
 

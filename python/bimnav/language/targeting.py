@@ -25,7 +25,7 @@ import numpy as np
 
 from .anchors import BACKGROUND_WORDS, FAMILY_SYNONYMS
 
-SIM_MIN = 0.5          # encoder similarity a paraphrase needs
+SIM_MIN = 0.65         # encoder similarity a paraphrase needs (lower admits "holes" -> Wall)
 MARGIN_MIN = 0.12      # ... above its mean similarity to all the families
 ROOM_SIM_MIN = 0.75    # encoder similarity a paraphrased room name needs
 _GENERIC = {"basic", "generic", "type", "standard", "unit", "model", "family", "default",
@@ -136,7 +136,7 @@ class Targeter:
             fam = families[j]
             s = float(sim[i, j])
             if fam in rest and s > SIM_MIN and margin[i, j] > MARGIN_MIN and s > place[i]:
-                strength = float(np.clip((s - SIM_MIN) / 0.3 + 0.5, 0.5, 0.85))
+                strength = float(np.clip((s - SIM_MIN) / 0.2 + 0.6, 0.6, 0.85))
                 if fam not in out or strength > out[fam].strength:
                     out[fam] = Match(fam, gram, f"encoder cos={s:.2f}", strength)
         return out
