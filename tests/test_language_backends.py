@@ -111,3 +111,19 @@ def test_reliability_table_layout():
     assert len(r.runs["dangerous"]["Wall"]) == 5
     with pytest.raises(ValueError):
         reliability(backend, ["Wall"], n=0)
+
+
+@pytest.mark.parametrize("module", [
+    "bimnav.language", "bimnav.language.fixed", "bimnav.language.validate",
+    "bimnav.language.cache", "bimnav.language.polarity", "bimnav.language.reliability",
+    "bimnav.fusion.rules", "bimnav.fusion.belief",
+])
+def test_doc_examples_run(module, tmp_path, monkeypatch):
+    import doctest
+    import importlib
+
+    monkeypatch.chdir(tmp_path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # validate's example clamps on purpose
+        result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
+    assert result.failed == 0

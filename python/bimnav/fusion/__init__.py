@@ -12,8 +12,7 @@ See docs/language.md for the derivation and the room rule.
 
 from __future__ import annotations
 
-from .audit import AuditRecord
-from .belief import DEFAULT_ROLES, Belief
+from .belief import DEFAULT_ROLES, AuditRecord, Belief
 from .rules import METHODS, fuse, fuse_beta, fuse_odds, fuse_paper, logit, sigmoid, with_authority
 
 __all__ = ["Belief", "AuditRecord", "DEFAULT_ROLES", "METHODS", "fuse", "fuse_odds",

@@ -23,7 +23,7 @@ from __future__ import annotations
 from typing import Any
 
 from . import templates
-from .errors import LanguageError, LLMReplyError, LLMServerError, ModelNotInstalledError
+from .protocol import LanguageError, LLMReplyError, LLMServerError, ModelNotInstalledError
 from .fixed import Fixed
 from .protocol import Backend, Evidence
 from .reliability import PAPER_PROMPTS, ReliabilityResult, reliability

@@ -7,7 +7,7 @@ stored file, so a cache folder can be shared or committed as a fixture.
 
 Example::
 
-    >>> c = ResponseCache("/tmp/bimnav-doc-cache")
+    >>> c = ResponseCache("doc-cache")
     >>> k = c.key({"model": "m", "messages": [{"role": "user", "content": "hi"}]})
     >>> c.put(k, {"content": "{}"}); c.get(k)
     {'content': '{}'}

@@ -157,7 +157,7 @@ class Embedded:
         grams = [g for p in prompts for g in phrases(p)]
         self.embed(list(prompts) + [f"a {g}" for g in grams] + (grams if rooms else [])
                    + [f"a {humanise(f)}" for f in families])
-        axes = self.axis_score(list(prompts)) if prompts else []
+        axes = self.axis_score(list(prompts)) if prompts else np.zeros(0)
         hazard = self.hazard(families)
         return [self._one(p, float(a), families, hazard, list(rooms))
                 for p, a in zip(prompts, axes)]

@@ -60,7 +60,7 @@ class Fixed:
                  rooms: Sequence[str] = ()) -> Evidence:
         row = self._entry(self.table, prompt) or {}
         assert isinstance(row, dict)
-        star = row.get("*", 0.5)
+        star = float(row.get("*", 0.5))
         by_family = {f: clamp(row.get(f, star)) for f in families}
         picked = self._entry(self.room_table, prompt) or []
         assert isinstance(picked, list)

@@ -34,7 +34,7 @@ import numpy as np
 
 from . import templates
 from .cache import ResponseCache
-from .errors import LLMReplyError, LLMServerError
+from .protocol import LLMReplyError, LLMServerError
 from .protocol import Evidence
 from .validate import ReplyInvalid, parse_confidence, parse_rooms, parse_values
 

@@ -1,4 +1,5 @@
-"""What every language backend answers: a prior per family, and evidence per prompt.
+"""What every language backend answers (a prior per family, evidence per prompt) and how it
+fails (:class:`bimnav.LanguageError` subclasses whose messages say what to fix).
 
 Values are probabilities of "this family is dangerous here" in [0, 1]. Evidence follows the
 paper's reading of P(E|H): above 0.5 means the prompt alone makes the family more dangerous,
@@ -10,6 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from typing import Mapping, Protocol, Sequence, runtime_checkable
+
+from .._errors import LanguageError
 
 #: Values are clamped into [EPS, 1 - EPS] so that log-odds stay finite.
 EPS = 1e-3
@@ -79,3 +82,19 @@ class Backend(Protocol):
                  rooms: Sequence[str] = ()) -> Evidence:
         """How far ``prompt`` alone moves each family's danger, and which rooms it targets."""
         ...
+
+
+class ModelNotInstalledError(LanguageError, ImportError):
+    """The embedded backend's weights are missing or not the validated ones."""
+
+
+class LLMServerError(LanguageError):
+    """The LLM server failed (connection, timeout, HTTP error) after the last retry."""
+
+    def __init__(self, message: str, status: int | None = None) -> None:
+        super().__init__(message)
+        self.status = status
+
+
+class LLMReplyError(LanguageError, ValueError):
+    """The LLM's reply stayed invalid (not JSON, not numbers) after the last retry."""
