@@ -70,10 +70,6 @@ impl Ring {
             return Err(bad(format!("a polygon needs at least 3 distinct points, got {}", pts.len())));
         }
         let n = pts.len();
-        let area2: f64 = (0..n).map(|k| pts[k].x * pts[(k + 1) % n].y - pts[(k + 1) % n].x * pts[k].y).sum();
-        if area2 == 0.0 || !area2.is_finite() {
-            return Err(bad("the polygon has zero area (all points collinear)".into()));
-        }
         // Self-intersection: every pair of non-adjacent edges must be disjoint.
         for a in 0..n {
             for b in (a + 2)..n {
@@ -86,6 +82,10 @@ impl Ring {
                     )));
                 }
             }
+        }
+        let area2: f64 = (0..n).map(|k| pts[k].x * pts[(k + 1) % n].y - pts[(k + 1) % n].x * pts[k].y).sum();
+        if area2 == 0.0 || !area2.is_finite() {
+            return Err(bad("the polygon has zero area (all points collinear)".into()));
         }
         let mut aabb = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
         for p in &pts {
