@@ -195,7 +195,7 @@ def bimnav_field_timings(sizes, counts, quick: bool) -> dict[str, Any]:
                     tb = time.perf_counter()
                     model = _call(lambda: grid.field_model(F, fam, d_max=D_MAX, decay=DECAY))
                     build = time.perf_counter() - tb
-                    fg = {f"F{k}": float(0.2 + 0.08 * k) for k in range(N_FAMILIES)}
+                    fg = {f"F{k}": float(0.2 + 0.08 * k) for k in range(min(N_FAMILIES, n_obj))}
                     m = measure(lambda: model.evaluate(fg), budget=budget)
                     out[f"model/{n}/{n_obj}"] = dict(strip(m), build=build)
                 except NotReady as exc:

@@ -75,11 +75,11 @@ def _box(rng: np.random.Generator, cx: float, cy: float, size_lo: float, size_hi
 
 
 def _star(rng: np.random.Generator, cx: float, cy: float, size_lo: float, size_hi: float) -> np.ndarray:
-    """A simple, generally non-convex polygon: vertices at sorted distinct angles around the centre."""
+    """A simple, generally non-convex polygon, star-shaped around its centre: one vertex in each
+    of n equal angular sectors (so consecutive vertices are less than π apart)."""
     n = int(rng.integers(5, 12))
     outer = rng.uniform(size_lo, size_hi) / 2.0  # largest radius: the object is at most `size_hi` across
-    ang = np.sort(rng.uniform(0.0, 2.0 * math.pi, n))
-    ang += np.arange(n) * 1e-6  # strictly increasing even if two draws collide
+    ang = (np.arange(n) + rng.uniform(0.1, 0.9, n)) * (2.0 * math.pi / n) + rng.uniform(0.0, 2.0 * math.pi)
     rad = rng.uniform(0.35, 1.0, n) * outer
     rad[int(rng.integers(n))] = outer
     return np.column_stack([cx + rad * np.cos(ang), cy + rad * np.sin(ang)])
@@ -99,6 +99,8 @@ def random_footprints(
     no object comes within ``keepout`` metres (by bounding box) of the two corner cells, so
     they stay free for planning.
     """
+    from shapely.geometry import Polygon
+
     rng = np.random.default_rng(seed)
     lo, hi = margin, max(margin, spec.extent - margin)
     (sx, sy), (gx, gy) = spec.corner_points()
@@ -108,6 +110,8 @@ def random_footprints(
         cx, cy = rng.uniform(lo, hi, 2)
         ring = _box(rng, cx, cy, *size) if k % 2 == 0 else _star(rng, cx, cy, *size)
         k += 1
+        if not Polygon(ring).is_valid:  # cannot happen by construction; kept as a guard
+            continue
         if keepout > 0:
             x0, y0 = ring.min(axis=0) - keepout
             x1, y1 = ring.max(axis=0) + keepout
