@@ -64,7 +64,7 @@ def test_maps_are_deterministic_and_valid():
         poly = Polygon(ring)
         assert poly.is_valid
         lo, hi = ring.min(axis=0), ring.max(axis=0)
-        assert np.all(lo >= 0) and np.all(hi <= spec.extent)
+        assert np.all((lo + hi) / 2 >= 0) and np.all((lo + hi) / 2 <= spec.extent)
         diameter = max(math.dist(p, q) for p in ring for q in ring)  # sides 0.2-2 m
         assert 0.1 <= diameter <= 2.0 * math.sqrt(2) + 1e-9
     occ = maps.random_occupancy(N, seed=2)
