@@ -1,20 +1,23 @@
 """Type stub of the private native module (crates/bimnav-py). Use :mod:`bimnav.grid` instead."""
 
-from typing import Optional, Sequence
+from typing import Optional, Sequence, final
 
 import numpy as np
 from numpy.typing import NDArray
 
 __version__: str
+__all__ = ["__version__", "FootprintSet", "FieldModel", "CancelToken", "potential", "occupancy", "plan", "clearance", "vertex_clearances", "field_integral"]
 
 _GridArgs = tuple[float, float, float, int, int]
 
+@final
 class FootprintSet:
     def __new__(cls, coords: NDArray[np.float64], ring_offsets: NDArray[np.int64], part_offsets: NDArray[np.int64]) -> "FootprintSet": ...
     def __len__(self) -> int: ...
     def aabb(self, k: int) -> tuple[float, float, float, float]: ...
     def distances(self, k: int, points: NDArray[np.float64]) -> NDArray[np.float64]: ...
 
+@final
 class FieldModel:
     def __new__(cls, grid: _GridArgs, footprints: FootprintSet, groups: NDArray[np.int64], n_groups: int, reach: float, decay: float) -> "FieldModel": ...
     def evaluate(self, gains: NDArray[np.float64], d_max: NDArray[np.float64]) -> NDArray[np.float64]: ...
@@ -25,6 +28,7 @@ class FieldModel:
     @property
     def n_groups(self) -> int: ...
 
+@final
 class CancelToken:
     def __new__(cls) -> "CancelToken": ...
     def cancel(self) -> None: ...
