@@ -124,15 +124,15 @@ def markdown(rows: list[tuple[str, float, str]]) -> str:
     return "\n".join(lines)
 
 
-def write_readme(table: str) -> None:
+def write_readme(table: str, load: str, note: str = "") -> None:
     path = HERE / "README.md"
     text = path.read_text()
     body = (f"<!-- section language: begin -->\n## Language backends\n\n"
             f"Embedded backend (numpy all-MiniLM-L6-v2, `python benches/bench_language.py`), "
-            f"{_dt.date.today().isoformat()}, {machine()}; the machine was shared with other "
-            "jobs, so read the figures as upper bounds. BLAS runs single-threaded inside the "
-            "encoder (see `bimnav.language.encoder`).\n\n"
-            f"{table}\n<!-- section language: end -->")
+            f"{_dt.date.today().isoformat()}, {machine()}; load average {load} (the machine "
+            "is shared with other jobs, so read the figures as upper bounds). BLAS runs "
+            "single-threaded inside the encoder (see `bimnav.language.encoder`)."
+            f"{' ' + note if note else ''}\n\n{table}\n<!-- section language: end -->")
     pat = re.compile(r"<!-- section language: begin -->.*?<!-- section language: end -->", re.S)
     text = pat.sub(body, text) if pat.search(text) else text.rstrip() + "\n\n" + body + "\n"
     path.write_text(text)
@@ -143,15 +143,18 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--markdown", help="write the table to this file")
     ap.add_argument("--readme", action="store_true", help="rewrite our section of README.md")
+    ap.add_argument("--note", default="", help="a sentence to add to the README section")
     args = ap.parse_args()
+    before = os.getloadavg()[0]
     rows = run(args.quick)
+    load = f"{before:.1f} -> {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"
     table = markdown(rows)
-    print(machine())
+    print(machine(), "| load average", load)
     print(table)
     if args.markdown:
         Path(args.markdown).write_text(table + "\n")
     if args.readme:
-        write_readme(table)
+        write_readme(table, load, args.note)
 
 
 if __name__ == "__main__":
