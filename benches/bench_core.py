@@ -125,12 +125,18 @@ def ms(t: float | None, digits: int | None = None) -> str:
     return f"{v:.{digits}f}"
 
 
+def msu(t: float | None, digits: int | None = None) -> str:
+    """Milliseconds with the unit, or n/a."""
+    v = ms(t, digits)
+    return v if v == "n/a" else f"{v} ms"
+
+
 def ratio(a: float | None, b: float | None) -> str:
     """``a / b`` as '12.3×' (how many times faster b is than a)."""
     if a is None or b is None or b <= 0:
         return "n/a"
     r = a / b
-    return f"{r:.1f}×" if r < 100 else f"{r:.0f}×"
+    return f"{r:.2f}×" if r < 1 else f"{r:.1f}×" if r < 100 else f"{r:.0f}×"
 
 
 def rate(n: int | None, t: float | None) -> str:
@@ -466,17 +472,76 @@ def search_rows(n: int, kind: str, rec: dict) -> list[list[str]]:
             note = f"time/expansion {per:.2f}× astar's (target ≤ 1.5×); cost {r['cost'] / a['cost']:.3f}× optimal"
         elif name == "pyastar2d":
             if e is not None:
-                note = f"{r['distinct']} distinct cells; path {r['cells']} cells"
+                note = f"{r['distinct']:,} distinct cells; path {r['cells']} cells"
             else:
                 note = "expansions n/a (no C++ compiler or path mismatch)"
-            if ta:
-                note += f"; bimnav astar is {t / ta:.2f}× as fast" if t else ""
         elif name == "networkx" and "nx_build_s" in rec:
             note = f"graph build {rec['nx_build_s']:.1f} s (untimed)"
         cost = r.get("cost")
         rows.append([f"{n}²", kind, label, ms(t), f"{e:,}" if e else "n/a", rate(e, t), ratio(t, ta) if name != "astar" else "1.0×",
                      f"{cost:.3f}" if cost is not None else "n/a", note])
     return rows
+
+
+def _get(d: Any, *keys: str) -> Any:
+    for k in keys:
+        if not isinstance(d, dict) or k not in d or d[k] is None:
+            return None
+        d = d[k]
+    return d
+
+
+def run_targets(results: dict) -> str:
+    """The issue's targets next to this run's figures (not asserted)."""
+    rows: list[list[str]] = []
+
+    def row(what: str, measured: str, target: str, ok: bool | None) -> None:
+        rows.append([what, measured, target, "n/a" if ok is None else "✓" if ok else "✗"])
+
+    f = results.get("field", {})
+    for n_obj, limit in ((100, 0.010), (500, 0.035)):
+        b = _get(f, f"1000/{n_obj}", "bimnav", "median")
+        b1 = _get(f, f"1000/{n_obj}", "bimnav_1t", "median")
+        row(f"field 1000² × {n_obj} objects", f"{msu(b)} (1T {msu(b1)})", f"≤ {limit * 1e3:.0f} ms", None if b is None else b <= limit)
+    for n_obj in (10, 100, 500):
+        b = _get(f, f"1000/{n_obj}", "bimnav", "median")
+        b1 = _get(f, f"1000/{n_obj}", "bimnav_1t", "median")
+        w = _get(f, f"1000/{n_obj}", "windowed_edt", "median")
+        if w is not None:
+            row(f"field 1000² × {n_obj}: windowed EDT / bimnav", f"{ratio(w, b)} (1T {ratio(w, b1)})", "≥ 8×", None if b is None else w / b >= 8)
+    for n_obj in (100, 500):
+        m = _get(results, "reweight", f"1000/{n_obj}", "model", "median")
+        if m is not None or f"1000/{n_obj}" in results.get("reweight", {}):
+            m1 = _get(results, "reweight", f"1000/{n_obj}", "model_1t", "median")
+            row(f"re-weight 1000² × {n_obj} objects, {N_FAMILIES} families", f"{msu(m)} (1T {msu(m1)})", "≤ 3 ms", None if m is None else m <= 0.003)
+    for kind in ("uniform", "weighted"):
+        a = _get(results, "search", f"1000/{kind}", "astar")
+        pa = _get(results, "search", f"1000/{kind}", "pyastar2d")
+        mh = _get(results, "search", f"1000/{kind}", "mha")
+        if not a or "median" not in a:
+            continue
+        eps = a["expansions"] / a["median"]
+        row(f"astar 1000² {kind}: expansions/s", f"{eps / 1e6:.1f} M/s", "≥ 15 M/s", eps >= 15e6)
+        if pa and pa.get("median"):
+            row(f"astar 1000² {kind}: pyastar2d time / astar time", ratio(pa["median"], a["median"]), "≥ 2×", pa["median"] / a["median"] >= 2)
+        if mh and mh.get("median") and mh.get("expansions"):
+            per = (mh["median"] / mh["expansions"]) / (a["median"] / a["expansions"])
+            row(f"mha 1000² {kind}: time per expansion / astar's", f"{per:.2f}×", "≤ 1.5×", per <= 1.5)
+    p = _get(results, "paper", "default", "field+occupancy+mha", "median")
+    p1 = _get(results, "paper", "single_thread", "field+occupancy+mha", "median")
+    row("paper scale (25k cells, 16 objects): field + occupancy + mha", f"{msu(p, 2)} (1T {msu(p1, 2)})", "< 10 ms", None if p is None else p < 0.010)
+    mem = results.get("memory", {})
+    if "hwm" in mem:
+        row(f"memory {int(math.isqrt(mem['cells']))}² × {mem['objects']:,} objects: potential + occupancy peak RSS", f"{mem['hwm'] / (1 << 20):.0f} MB", "< 1024 MB", mem["hwm"] < (1 << 30))
+    checks = results.get("search_checks")
+    if checks is not None:
+        row("search oracles (astar = dijkstra = heapq = networkx cost; mha ≤ w1·w2·opt)", "all agree" if not checks else "; ".join(checks), "agree", not checks)
+    fe = _get(results, "field_errors", "bimnav_field_max_abs")
+    if fe is not None:
+        row("field vs shapely exact, max |ΔG|", f"{fe:.1e}", "≈ 0", fe < 1e-9)
+    results["targets"] = [dict(zip(["what", "measured", "target", "met"], r)) for r in rows]
+    return table("Targets of the core issue (not asserted)", ["what", "measured", "target", "met"], rows,
+                 ["1T = RAYON_NUM_THREADS=1; the other figures use the default pool (all cores)."])
 
 
 def run_paper(bim: dict, bim1: dict | None, results: dict) -> str:
@@ -660,6 +725,7 @@ def main(argv: list[str] | None = None) -> int:
         sections.append(run_paper(bim, bim1, results))
     if "memory" in only:
         sections.append(run_memory(a.quick, results))
+    sections.insert(0, run_targets(results))
     info["loadavg_end"] = os.getloadavg()
     info["wall_s"] = round(time.perf_counter() - t_start, 1)
     head = (f"Machine: {info.get('cpu', '?')}, nproc {info['nproc']}, {info.get('ram_gb', '?')} GB RAM; Python {info['python']}, "
