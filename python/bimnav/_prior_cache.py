@@ -5,8 +5,9 @@ backend gives (at best) the same answer, so the navigator keeps it under
 ``<cache dir>/priors/<key>.json``. The key is the SHA-256 of: the model file's bytes, the
 backend's fingerprint, the sorted family list and the context string.
 
-The cache dir is ``$BIMNAV_CACHE_DIR``, else ``$XDG_CACHE_HOME/bimnav``, else
-``~/.cache/bimnav``. ``cache_dir=False`` turns the cache off.
+The cache dir is bimnav's (``$BIMNAV_CACHE_DIR``, else ``$XDG_CACHE_HOME/bimnav``, else
+``~/.cache/bimnav``; see :func:`bimnav.language.cache.default_cache_dir`).
+``cache_dir=False`` turns the cache off.
 """
 
 from __future__ import annotations
@@ -17,23 +18,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-
-def default_cache_dir() -> Path:
-    """The bimnav cache directory (not created here)."""
-    env = os.environ.get("BIMNAV_CACHE_DIR")
-    if env:
-        return Path(env)
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    return (Path(xdg) if xdg else Path.home() / ".cache") / "bimnav"
-
-
-def file_digest(path: str | os.PathLike[str]) -> str:
-    """SHA-256 of a file's content, read in 1 MiB blocks."""
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
+from .language.cache import default_cache_dir
 
 
 def backend_fingerprint(backend: Any) -> str | None:

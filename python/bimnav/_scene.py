@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ._errors import BimLoadError
+from ._errors import BimLoadError, InvalidParamsError
 
 _SEP = "\x1f"  # joins family and room into one field-model group name
 
@@ -85,7 +85,10 @@ class Scene:
 
 def _pick_storey(building: Any, storey: str | int | None) -> Any:
     if storey is not None:
-        return building.storey(storey)
+        try:
+            return building.storey(storey)
+        except (KeyError, IndexError) as exc:  # a bad storey is a bad argument, not a bad file
+            raise InvalidParamsError(str(exc.args[0]) if exc.args else f"no storey {storey!r}") from None
     candidates = [s for s in building.storeys if s.objects] or list(building.storeys)
     if not candidates:
         raise BimLoadError(f"{getattr(building, 'path', 'model')}: no storey to plan in")

@@ -34,10 +34,12 @@ from . import grid as _grid
 from ._dynamic import DynamicLayer, as_rings
 from ._errors import InvalidParamsError
 from ._plan import Plan, PromptRecord
-from ._prior_cache import PriorCache, file_digest
+from ._prior_cache import PriorCache
+from .bim.cache import file_hash
 from ._scene import Scene, group_name, load_scene
 
 PLANNERS = ("astar", "mha", "risk")
+DIRECT = "<direct evidence>"  # the prompt text recorded for evidence given without a prompt
 
 
 @dataclass(frozen=True)
@@ -61,11 +63,11 @@ class NavParams:
     mode: str = "k_rep"
     base_gain: float = 1.0
     d_max: float = 2.0
-    decay: float = 1.0
-    gamma: float = 2.0
+    decay: float = 0.5
+    gamma: float = 0.5
     kappa: float | None = None
-    w1: float = 1.5
-    w2: float = 2.0
+    w1: float = 1.0
+    w2: float = 1.0
     cost: str = "multiplicative"
 
     def __post_init__(self) -> None:
@@ -119,8 +121,9 @@ class Navigator:
         if not (np.isfinite(robot_radius) and robot_radius >= 0):
             raise InvalidParamsError(f"robot_radius must be a finite number >= 0 metres, got {robot_radius}")
         self.robot_radius = float(robot_radius)
+        options = {"cache": True if cache_dir is None else cache_dir, **(load_options or {})}
         self.scene: Scene = load_scene(model, storey, resolution=resolution, margin=margin, slicing=slicing,
-                                       height=height, load_options=load_options or {})
+                                       height=height, load_options=options)
         self.grid = self.scene.grid
         self.backend = language.get_backend(backend)
         self.context = context or self.scene.context()
@@ -139,10 +142,10 @@ class Navigator:
         self._dynamic = DynamicLayer(self.grid, self.robot_radius)
         self._ids = itertools.count(1)
         path = self.scene.path
-        self._prior_cache = PriorCache(cache_dir, file_digest(path) if path else None)
+        self._prior_cache = PriorCache(cache_dir, file_hash(path) if path else None)
         self.priors: dict[str, float] = self._prior_cache.get(self.backend, self.scene.families, self.context)
         self.relax_authority = relax_authority
-        self.belief = Belief(dict(self.priors), relax_authority=relax_authority)
+        self.belief = self._new_belief()
         self._blocked = self._static_blocked.copy()
         self._field = np.zeros(self.grid.shape)
         self._coefs: dict[tuple[str, str | None], float] = {}
@@ -242,46 +245,70 @@ class Navigator:
         self._stale = self._stale or reweight
 
     # ---------------------------------------------------------------- prompts
-    def tell(self, prompt: str, *, source: str | None = None, authority: int = 0, reliability: float = 1.0) -> PromptRecord:
-        """Fuse one plain-language prompt. ``authority`` (an integer level) decides whether
-        it may relax coefficients below their priors; ``reliability`` in [0, 1] scales its
-        evidence. Asks the backend (this is the only slow part); re-weights the cached field
-        model (no distance is computed). Returns the record that ``Plan.explain`` shows."""
+    def tell(self, prompt: str, *, source: str | None = None, authority: int | None = None,
+             reliability: float = 1.0) -> PromptRecord:
+        """Fuse one plain-language prompt from ``source``.
+
+        ``authority`` (an integer level; default: the source's role in
+        :data:`bimnav.fusion.DEFAULT_ROLES`, e.g. foreman 2, else 0) decides whether it may
+        lower coefficients below their priors (``relax_authority``); anyone may raise them.
+        ``reliability`` in [0, 1] scales its evidence. Asks the backend (the only slow part,
+        and the only one outside bimnav), then re-weights the cached field model: no distance
+        is computed. Returns the record that :meth:`Plan.explain` shows."""
         if not isinstance(prompt, str) or not prompt.strip():
             raise InvalidParamsError("prompt must be a non-empty string")
+        self._check_reliability(reliability)
+        with self._lock:
+            auth = self._authority(source, authority)
+            before = self._room_coefficients()
+            ev = self.belief.tell(prompt, backend=self.backend, source=source or "user", reliability=reliability,
+                                  authority=auth)
+            return self._record(prompt, source, auth, reliability, ev, before)
+
+    def update(self, evidence: dict[str, float], *, source: str | None = None, authority: int | None = None,
+               reliability: float = 1.0, rooms: tuple[str, ...] = ()) -> PromptRecord:
+        """Fuse evidence given directly as ``{family: e}`` (e in [0, 1], 0.5 neutral),
+        optionally for ``rooms`` only; the same authority rule as :meth:`tell`."""
+        self._check_reliability(reliability)
+        with self._lock:
+            auth = self._authority(source, authority)
+            before = self._room_coefficients()
+            self.belief.update(dict(evidence), reliability=reliability, authority=auth, source=source or "direct",
+                               rooms=list(rooms))
+            return self._record(DIRECT, source, auth, reliability, {"by_family": evidence, "rooms": rooms}, before)
+
+    @staticmethod
+    def _check_reliability(reliability: float) -> None:
         if not (0.0 <= reliability <= 1.0):
             raise InvalidParamsError(f"reliability must be in [0, 1], got {reliability}")
-        with self._lock:
-            before = self._room_coefficients()
-            ev = self.belief.tell(prompt, backend=self.backend, source=source, reliability=reliability, authority=authority)
-            return self._record(prompt, source, authority, reliability, ev, before)
 
-    def update(self, evidence: dict[str, float], *, source: str | None = None, authority: int = 0,
-               reliability: float = 1.0) -> PromptRecord:
-        """Fuse evidence given directly as ``{family: e}`` (e in [0, 1], 0.5 neutral)."""
-        with self._lock:
-            before = self._room_coefficients()
-            self.belief.update(dict(evidence), reliability=reliability, authority=authority)
-            return self._record("<direct evidence>", source, authority, reliability, evidence, before)
+    def _authority(self, source: str | None, authority: int | None) -> int:
+        if authority is not None:
+            return int(authority)
+        return int(self.belief.roles.get((source or "user").lower(), 0))
 
     def _record(self, prompt: str, source: str | None, authority: int, reliability: float, ev: Any,
                 before: dict[tuple[str, str | None], float]) -> PromptRecord:
         after = self._room_coefficients()
-        by_family = getattr(ev, "by_family", ev) if ev is not None else {}
+        get = ev.get if isinstance(ev, dict) else lambda k, d=None: getattr(ev, k, d)
         rec = PromptRecord(prompt, source, int(authority), float(reliability),
-                           {f: float(v) for f, v in dict(by_family or {}).items()},
-                           tuple(getattr(ev, "rooms", ()) or ()), getattr(ev, "confidence", None),
+                           {f: float(v) for f, v in dict(get("by_family") or {}).items()},
+                           tuple(get("rooms") or ()), get("confidence"),
                            {k: (before.get(k, v), v) for k, v in after.items()})
         self._prompts.append(rec)
         self._bump(reweight=True)
         return rec
 
-    def reset(self) -> None:
-        """Forget every prompt: coefficients go back to the priors. Observed objects stay."""
+    def _new_belief(self) -> Any:
         from .fusion import Belief
 
+        return Belief(dict(self.priors), relax_authority=self.relax_authority,
+                      rooms=[name for name, _ in self.scene.rooms], backend=self.backend)
+
+    def reset(self) -> None:
+        """Forget every prompt: coefficients go back to the priors. Observed objects stay."""
         with self._lock:
-            self.belief = Belief(dict(self.priors), relax_authority=self.relax_authority)
+            self.belief = self._new_belief()
             self._prompts.clear()
             self._bump(reweight=True)
 
@@ -357,24 +384,19 @@ class Navigator:
         self._reblock(obj)
 
     def _add_family(self, family: str) -> None:
+        """A family first seen at run time: its prior from the backend, then what the
+        prompts told so far say about it (asked again, for this family only)."""
         prior = float(self.backend.prior([family], context=self.context)[family])
         self.priors[family] = prior
-        add = getattr(self.belief, "add_family", None)
-        if add is not None:
-            add(family, prior)
-        else:  # rebuild the belief with the new family and replay the prompts' evidence
-            from .fusion import Belief
-
-            self.belief = Belief(dict(self.priors), relax_authority=self.relax_authority)
-            for rec in self._prompts:
-                self.belief.update(rec.evidence, reliability=rec.reliability, authority=rec.authority)
-        for rec in self._prompts:  # what earlier prompts say about the new family
-            if rec.prompt == "<direct evidence>":
+        self.belief.add_family(family, prior)
+        for rec in self._prompts:
+            if rec.prompt == DIRECT:
                 continue
-            ev = self.backend.evidence(rec.prompt, families=[family], current={family: prior}, rooms=list(rec.rooms))
-            e = dict(getattr(ev, "by_family", ev)).get(family)
-            if e is not None:
-                self.belief.update({family: float(e)}, reliability=rec.reliability, authority=rec.authority)
+            ev = self.backend.evidence(rec.prompt, [family], current={family: prior}, rooms=list(rec.rooms))
+            e = ev.by_family.get(family)
+            if e is not None and e != 0.5:
+                self.belief.update({family: float(e)}, reliability=rec.reliability, authority=rec.authority,
+                                   source=rec.source or "user", rooms=list(ev.rooms), prompt=rec.prompt)
         self._stale = True
 
     # --------------------------------------------------------------- planning
@@ -399,9 +421,18 @@ class Navigator:
             path = self.grid.plan(tuple(start), tuple(goal), planner="astar", gamma=0.0, **kwargs)
         else:
             kwargs.update(field=s.field, gamma=p.gamma, cost=p.cost)
-            if planner == "mha":
-                kwargs.update(w1=p.w1, w2=p.w2, kappa=p.heuristic_weight)
-            path = self.grid.plan(tuple(start), tuple(goal), planner="astar" if planner == "risk" else "mha", **kwargs)
+            if planner == "risk":
+                path = self.grid.plan(tuple(start), tuple(goal), planner="astar", **kwargs)
+            else:
+                try:
+                    path = self.grid.plan(tuple(start), tuple(goal), planner="mha", w1=p.w1, w2=p.w2,
+                                          kappa=p.heuristic_weight, **kwargs)
+                except InvalidParamsError as exc:
+                    # Adapter for a core SMHA* bug: when every open list empties (unreachable
+                    # goal) it reports "broken parent chain" instead of NoPath. A* names it.
+                    if "broken parent chain" not in str(exc):
+                        raise
+                    path = self.grid.plan(tuple(start), tuple(goal), planner="astar", **kwargs)
         seconds = time.perf_counter() - t0
         return self._result(path, s, start, goal, planner, seconds)
 

@@ -112,12 +112,12 @@ def cmd_reliability(args: Any) -> int:
     if not families:
         raise UsageError(f"{args.model}: storey {storey.name!r} has no objects, so no families to rate")
     backend = language.get_backend(args.backend)
-    prompts = [args.safe_prompt, args.dangerous_prompt]
+    prompts = {"safe": args.safe_prompt, "dangerous": args.dangerous_prompt}
     study = language.reliability(backend, families, prompts=prompts, n=args.n, progress=not args.json)
     if args.json:
-        data = study.to_dict() if hasattr(study, "to_dict") else {"table": study.table()}
+        stats = {c: {f: {"mean": study.mean(c, f), "std": study.std(c, f)} for f in families} for c in study.conditions}
         emit_json({"model": args.model, "storey": storey.name, "backend": args.backend, "n": args.n,
-                   "prompts": prompts, **data})
+                   "prompts": prompts, "families": families, "conditions": stats})
     else:
         print(study.table())
     return 0

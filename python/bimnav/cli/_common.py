@@ -96,7 +96,7 @@ class _PromptAction(argparse.Action):
     def __call__(self, parser: Any, namespace: Any, values: Any, option_string: str | None = None) -> None:
         prompts = list(getattr(namespace, "prompts", None) or [])
         if self.dest == "prompt":
-            prompts.append({"prompt": values, "source": None, "authority": 0, "reliability": 1.0})
+            prompts.append({"prompt": values, "source": None, "authority": None, "reliability": 1.0})
         elif not prompts:
             parser.error(f"{option_string} must follow a --prompt")
         else:
@@ -109,7 +109,8 @@ def add_prompt_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--prompt", action=_PromptAction, metavar="TEXT", help="a plain-language safety prompt")
     g.add_argument("--source", action=_PromptAction, metavar="NAME", help="who said it (e.g. foreman)")
     g.add_argument("--authority", action=_PromptAction, type=int, metavar="N",
-                   help="the source's authority level (default 0; relaxing below a prior needs >= 1)")
+                   help="the source's authority level (default: its role, e.g. foreman 2, else 0; "
+                        "lowering a coefficient below its prior needs >= 1)")
     g.add_argument("--reliability", action=_PromptAction, type=unit_interval, metavar="R",
                    help="the source's reliability in [0, 1] (default 1)")
     p.set_defaults(prompts=[])

@@ -6,15 +6,9 @@ import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from ._common import UsageError, emit_json
 
 MARKER = ".bimnav-demo"  # written into the output folder: later runs may overwrite it
-#: Start and goal in the sample room's own coordinates (metres from its lower-left corner),
-#: as documented by scripts/make_sample_building.py.
-SAMPLE_START = (0.8, 2.0)
-SAMPLE_GOAL = (5.2, 2.0)
 
 
 def check_out_dir(out: Path, force: bool) -> None:
@@ -28,20 +22,6 @@ def check_out_dir(out: Path, force: bool) -> None:
     (out / MARKER).write_text("written by `bimnav demo`; its files here may be overwritten\n")
 
 
-def sample_endpoints(nav: Any) -> tuple[tuple[float, float], tuple[float, float]]:
-    """World start and goal: the documented room-relative points, offset to the room."""
-    from .. import bim
-
-    start = getattr(bim, "SAMPLE_START", None)
-    goal = getattr(bim, "SAMPLE_GOAL", None)
-    if start is not None and goal is not None:
-        return tuple(start), tuple(goal)  # type: ignore[return-value]
-    rooms = dict(nav.scene.rooms)
-    ring = np.vstack(rooms["Room A"]) if "Room A" in rooms else np.vstack([np.vstack(f) for f in nav.scene.footprints])
-    x0, y0 = ring.min(axis=0)
-    return (x0 + SAMPLE_START[0], y0 + SAMPLE_START[1]), (x0 + SAMPLE_GOAL[0], y0 + SAMPLE_GOAL[1])
-
-
 def cmd_demo(args: Any) -> int:
     from .. import bim
     from ..experiment import run_experiment
@@ -51,7 +31,7 @@ def cmd_demo(args: Any) -> int:
     check_out_dir(out, args.force)
     t0 = time.perf_counter()
     nav = Navigator(bim.sample_path(), backend=args.backend, cache_dir=False if args.no_cache else args.cache_dir)
-    start, goal = sample_endpoints(nav)
+    start, goal = bim.SAMPLE_START, bim.SAMPLE_GOAL  # documented by scripts/make_sample_building.py
     result = run_experiment(nav, start, goal, planner=args.planner, out_dir=out)
     seconds = time.perf_counter() - t0
     if args.json:
