@@ -1,0 +1,108 @@
+//! Parallel rasterisation over bands of rows.
+//!
+//! The output is cut into bands of whole rows; rayon hands bands to threads, and each band
+//! visits, in ascending object order, the objects whose window meets it. Every band writes
+//! only its own slice, so there are no locks, and each cell sums its objects in the same
+//! order as a sequential loop would (results do not depend on the thread count).
+
+use super::kernel::{Scratch, Window};
+use crate::grid::Grid;
+use rayon::prelude::*;
+
+/// Rows per band: at least eight bands per thread, and at most 16 rows so that a band of
+/// a wide grid stays in cache while its objects are added.
+fn band_rows(ny: usize) -> usize {
+    let bands = 8 * rayon::current_num_threads().max(1);
+    ny.div_ceil(bands).clamp(1, 16)
+}
+
+/// The work done on one row of one object.
+pub(crate) trait RowOp<T>: Sync {
+    /// Update `row` (the full output row `i`, `grid.nx` values) for object `k`.
+    /// Implementations should be `#[inline(always)]`, so that they are compiled into the
+    /// AVX2 version of the band loop too.
+    fn apply(&self, k: usize, i: usize, row: &mut [T], scratch: &mut Scratch);
+}
+
+/// Call `f.apply(object, row, row_slice, scratch)` for every row of every object's window.
+/// `windows[k] = None` skips object `k`. `scratch` is reused within a band.
+///
+/// On x86-64 CPUs with AVX2 the band loop (and everything `f` inlines) is compiled a second
+/// time for AVX2 and chosen at run time. Both versions perform the same IEEE operations (no
+/// fused multiply-add), so the results are identical bit for bit.
+pub(crate) fn for_each_row<T, F>(grid: &Grid, out: &mut [T], windows: &[Option<Window>], f: F)
+where
+    T: Send,
+    F: RowOp<T>,
+{
+    let nx = grid.nx;
+    let rows = band_rows(grid.ny);
+    #[cfg(target_arch = "x86_64")]
+    let avx2 = std::arch::is_x86_feature_detected!("avx2");
+    out.par_chunks_mut(rows * nx).enumerate().for_each(|(b, band)| {
+        #[cfg(target_arch = "x86_64")]
+        if avx2 {
+            // SAFETY: the CPU supports AVX2, checked above.
+            unsafe { band_avx2(windows, &f, band, b * rows, nx) };
+            return;
+        }
+        band_generic(windows, &f, band, b * rows, nx);
+    });
+}
+
+/// [`band_generic`] compiled with AVX2 enabled.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn band_avx2<T, F>(windows: &[Option<Window>], f: &F, band: &mut [T], r0: usize, nx: usize)
+where
+    F: RowOp<T>,
+{
+    band_generic(windows, f, band, r0, nx);
+}
+
+/// Rows `r0..` of `band` (whole rows of `nx` values): every object's rows that fall in it.
+#[inline(always)]
+fn band_generic<T, F>(windows: &[Option<Window>], f: &F, band: &mut [T], r0: usize, nx: usize)
+where
+    F: RowOp<T>,
+{
+    let r1 = r0 + band.len() / nx; // exclusive
+    let mut scratch = Scratch::default();
+    for (k, w) in windows.iter().enumerate() {
+        let Some((i0, i1, _, _)) = *w else { continue };
+        let (lo, hi) = (i0.max(r0), (i1 + 1).min(r1));
+        for i in lo..hi {
+            let off = (i - r0) * nx;
+            f.apply(k, i, &mut band[off..off + nx], &mut scratch);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_window_row_is_visited_once() {
+        let g = Grid::new([0.0, 0.0], 1.0, 37, 5).unwrap_or_else(|e| panic!("{e}"));
+        let windows = vec![Some((0, 36, 0, 4)), None, Some((10, 12, 1, 2)), Some((36, 36, 4, 4))];
+        struct Count;
+        impl RowOp<u32> for Count {
+            fn apply(&self, k: usize, _: usize, row: &mut [u32], _: &mut Scratch) {
+                row[k] += 1;
+            }
+        }
+        let mut out = vec![0u32; g.len()];
+        for_each_row(&g, &mut out, &windows, Count);
+        for i in 0..g.ny {
+            let row = &out[i * 5..(i + 1) * 5];
+            assert_eq!(row[0], 1);
+            assert_eq!(row[1], 0);
+            assert_eq!(row[2], u32::from((10..=12).contains(&i)));
+            assert_eq!(row[3], u32::from(i == 36));
+        }
+    }
+}

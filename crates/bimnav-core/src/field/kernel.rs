@@ -1,0 +1,441 @@
+//! Fast exact distances from cell centres to one footprint, a grid row at a time.
+//!
+//! [`Prepared`] is a footprint laid out for tight loops: an axis-aligned rectangle becomes
+//! a closed-form box distance, any other ring a flat list of edges walked once per point
+//! for both the crossing-number inside test and the point-to-segment distance. The result
+//! is the same exact distance to the filled polygon as
+//! [`Footprint::distance`](crate::geometry::Footprint::distance) (parry), up to rounding:
+//! the inside test performs parry's `point_in_poly2d` operations in the same order, and the
+//! distance to an edge interior is `|cross| / |edge|`, so a centre lying exactly on an
+//! axis-aligned edge gets exactly 0, as the contract asks.
+//!
+//! Which cells to visit: [`Prepared::window`] and [`Prepared::row_span`] give supersets
+//! (the bounding box grown by the cut-off, rows cut to the disc-rounded box), slightly
+//! padded against rounding; callers then decide each cell with the exact distance.
+
+use crate::error::{Error, Result};
+use crate::geometry::Footprint;
+use crate::grid::Grid;
+
+/// Inclusive cell window `(i0, i1, j0, j1)`, as returned by [`Grid::window`].
+pub(crate) type Window = (usize, usize, usize, usize);
+
+/// Relative (and absolute, metres) slack added to cut-offs when choosing cells to visit.
+const SLACK: f64 = 1e-9;
+/// Slack in cells when rounding a world interval to column indices.
+const EPS_CELLS: f64 = 1e-6;
+
+/// One polygon edge from `a` to `b`, with `d = b - a` and `1/|d|²` precomputed.
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    ax: f64,
+    ay: f64,
+    bx: f64,
+    by: f64,
+    dx: f64,
+    dy: f64,
+    len2: f64,
+    inv_len2: f64,
+}
+
+/// One filled part of a footprint.
+#[derive(Debug, Clone)]
+enum Part {
+    /// Axis-aligned rectangle `(xmin, ymin, xmax, ymax)`.
+    Rect([f64; 4]),
+    /// Any simple ring, as its closed list of edges.
+    Poly(Vec<Edge>),
+}
+
+/// A footprint prepared for fast exact point distances (metres).
+#[derive(Debug, Clone)]
+pub(crate) struct Prepared {
+    /// Bounds `(xmin, ymin, xmax, ymax)` of all parts.
+    pub(crate) aabb: [f64; 4],
+    parts: Vec<Part>,
+}
+
+/// Reusable buffers for [`Prepared::row_distances`].
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    xs: Vec<f64>,
+    d2: Vec<f64>,
+    odd: Vec<f64>,
+    /// The distances of the last row computed.
+    pub(crate) d: Vec<f64>,
+}
+
+/// Is the ring exactly the rectangle of its bounding box?
+fn is_rect(points: &[nalgebra::Point2<f64>], aabb: &[f64; 4]) -> bool {
+    points.len() == 4
+        && points.iter().all(|p| (p.x == aabb[0] || p.x == aabb[2]) && (p.y == aabb[1] || p.y == aabb[3]))
+        && (0..4).all(|k| {
+            let (a, b) = (points[k], points[(k + 1) % 4]);
+            (a.x == b.x) != (a.y == b.y)
+        })
+}
+
+/// `min(a, b)` for non-NaN values. `f64::min` (not a compare-and-select) on purpose: LLVM
+/// turns `*m = if v < *m { v } else { *m }` into masked stores, which are slow on AMD CPUs.
+#[inline(always)]
+fn min(a: f64, b: f64) -> f64 {
+    a.min(b)
+}
+
+/// One edge over a row at height `y`: update the squared distances `d2` and the inside
+/// parities `odd` of the points `(xs[k], y)`.
+///
+/// The parity uses parry's `point_in_poly2d` crossing rule with the same operations; the
+/// squared distance to the edge interior is `perp² / |d|²`, so a point exactly on an
+/// axis-aligned edge gets exactly 0. Selects, not branches, so that the loop vectorises.
+#[inline(always)]
+fn edge_pass(e: &Edge, y: f64, xs: &[f64], d2: &mut [f64], odd: &mut [f64]) {
+    let Edge { ax, ay, bx, by, dx, dy, len2, inv_len2 } = *e;
+    let wy = y - ay;
+    let (c1, c2, wy2) = (wy * dx, wy * dy, wy * wy);
+    let uy = y - by;
+    let uy2 = uy * uy;
+    let up = wy >= 0.0;
+    let above_b = by > y;
+    // The crossing test applies when the edge spans the row (parry: `(dpt.y >= 0, b.y > y)`
+    // both true with perp < 0, or both false with perp > 0).
+    let sign = match (up, above_b) {
+        (true, true) => -1.0,
+        (false, false) => 1.0,
+        _ => 0.0,
+    };
+    let dist = |x: f64| {
+        let wx = x - ax;
+        let perp = wx * dy - c1;
+        let dot = wx * dx + c2;
+        let ux = x - bx;
+        let to_a = wx * wx + wy2;
+        let to_b = ux * ux + uy2;
+        let to_line = perp * perp * inv_len2;
+        // dot <= 0 and dot >= len2 cannot both hold (len2 > 0).
+        let v = if dot >= len2 { to_b } else { to_line };
+        (if dot <= 0.0 { to_a } else { v }, perp)
+    };
+    if sign == 0.0 {
+        for (m, &x) in d2.iter_mut().zip(xs) {
+            *m = min(*m, dist(x).0);
+        }
+    } else {
+        for ((m, o), &x) in d2.iter_mut().zip(odd.iter_mut()).zip(xs) {
+            let (v, perp) = dist(x);
+            *m = min(*m, v);
+            let flip = if sign < 0.0 { perp < 0.0 } else { perp > 0.0 };
+            *o = if flip { 1.0 - *o } else { *o };
+        }
+    }
+}
+
+/// Distance from `(x, y)` to the filled rectangle `b`.
+#[inline(always)]
+fn rect_distance(b: &[f64; 4], x: f64, y: f64) -> f64 {
+    let gx = (b[0] - x).max(x - b[2]).max(0.0);
+    let gy = (b[1] - y).max(y - b[3]).max(0.0);
+    let d = (gx * gx + gy * gy).sqrt();
+    if gy == 0.0 {
+        gx
+    } else if gx == 0.0 {
+        gy
+    } else {
+        d
+    }
+}
+
+impl Prepared {
+    /// Prepare a footprint; `index` names it in errors (non-finite coordinates).
+    pub(crate) fn new(f: &Footprint, index: usize) -> Result<Self> {
+        let mut parts = Vec::with_capacity(f.parts.len());
+        for ring in &f.parts {
+            if ring.points.iter().any(|p| !p.x.is_finite() || !p.y.is_finite()) || ring.points.len() < 3 {
+                return Err(Error::InvalidGeometry {
+                    index,
+                    reason: "a ring has non-finite coordinates or fewer than 3 points; build footprints with Footprint::new".into(),
+                });
+            }
+            if is_rect(&ring.points, &ring.aabb) {
+                parts.push(Part::Rect(ring.aabb));
+                continue;
+            }
+            let n = ring.points.len();
+            let edges = (0..n)
+                .map(|k| {
+                    let (a, b) = (ring.points[k], ring.points[(k + 1) % n]);
+                    let (dx, dy) = (b.x - a.x, b.y - a.y);
+                    let len2 = dx * dx + dy * dy;
+                    Edge { ax: a.x, ay: a.y, bx: b.x, by: b.y, dx, dy, len2, inv_len2: 1.0 / len2 }
+                })
+                .collect();
+            parts.push(Part::Poly(edges));
+        }
+        if parts.is_empty() {
+            return Err(Error::InvalidGeometry { index, reason: "a footprint needs at least one ring".into() });
+        }
+        let mut aabb = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+        for r in &f.parts {
+            aabb = [aabb[0].min(r.aabb[0]), aabb[1].min(r.aabb[1]), aabb[2].max(r.aabb[2]), aabb[3].max(r.aabb[3])];
+        }
+        if !aabb.iter().all(|v| v.is_finite()) {
+            return Err(Error::InvalidGeometry { index, reason: "the bounding box is not finite".into() });
+        }
+        Ok(Prepared { aabb, parts })
+    }
+
+    /// Exact distance (metres) from `(x, y)` to the filled footprint, 0 inside or on it:
+    /// the one-point reference of [`Prepared::row_distances`], with the same operations.
+    #[cfg(test)]
+    pub(crate) fn distance(&self, x: f64, y: f64) -> f64 {
+        let mut best = f64::INFINITY;
+        for part in &self.parts {
+            match part {
+                Part::Rect(b) => best = best.min(rect_distance(b, x, y)),
+                Part::Poly(edges) => {
+                    let (mut d2, mut odd) = ([f64::INFINITY], [0.0]);
+                    for e in edges {
+                        edge_pass(e, y, &[x], &mut d2, &mut odd);
+                    }
+                    best = best.min(if odd[0] != 0.0 { 0.0 } else { d2[0].sqrt() });
+                }
+            }
+        }
+        best
+    }
+
+    /// Distances (metres) of the centres of cells `[i, j0..j0 + n]`, into `s.d[..n]`.
+    #[inline(always)]
+    pub(crate) fn row_distances(&self, grid: &Grid, i: usize, j0: usize, n: usize, s: &mut Scratch) {
+        let y = grid.origin[1] + (i as f64 + 0.5) * grid.resolution;
+        let (x0, r) = (grid.origin[0], grid.resolution);
+        // x = x0 + (j + 0.5)·r exactly as Grid::center computes it; j + 0.5 is exact in f64.
+        s.xs.clear();
+        s.xs.resize(n, 0.0);
+        let jf = j0 as f64 + 0.5;
+        for (k, x) in s.xs.iter_mut().enumerate() {
+            *x = x0 + (jf + k as f64) * r;
+        }
+        s.d.clear();
+        s.d.resize(n, f64::INFINITY);
+        for part in &self.parts {
+            match part {
+                Part::Rect(b) => {
+                    for (d, &x) in s.d.iter_mut().zip(&s.xs) {
+                        *d = min(*d, rect_distance(b, x, y));
+                    }
+                }
+                Part::Poly(edges) => {
+                    s.d2.clear();
+                    s.d2.resize(n, f64::INFINITY);
+                    s.odd.clear();
+                    s.odd.resize(n, 0.0);
+                    for e in edges {
+                        edge_pass(e, y, &s.xs, &mut s.d2, &mut s.odd);
+                    }
+                    for ((d, &d2), &odd) in s.d.iter_mut().zip(&s.d2).zip(&s.odd) {
+                        let root = d2.sqrt();
+                        *d = min(*d, if odd != 0.0 { 0.0 } else { root });
+                    }
+                }
+            }
+        }
+    }
+
+    /// The cut-off padded against rounding, used only to choose cells to visit.
+    #[inline]
+    fn padded(cutoff: f64) -> f64 {
+        cutoff * (1.0 + SLACK) + SLACK
+    }
+
+    /// A window holding every cell whose centre may lie within `cutoff` metres, or `None`.
+    pub(crate) fn window(&self, grid: &Grid, cutoff: f64) -> Option<Window> {
+        let c = Self::padded(cutoff);
+        let b = &self.aabb;
+        let w = grid.window(b[0] - c, b[1] - c, b[2] + c, b[3] + c)?;
+        // Widen by one cell against rounding in Grid::window; cells are decided exactly later.
+        Some((w.0.saturating_sub(1), (w.1 + 1).min(grid.ny - 1), w.2.saturating_sub(1), (w.3 + 1).min(grid.nx - 1)))
+    }
+
+    /// Inclusive columns `(j0, j1)` of row `i` that may lie within `cutoff` metres: the row
+    /// cut through the bounding box rounded by a disc of radius `cutoff`.
+    #[inline]
+    pub(crate) fn row_span(&self, grid: &Grid, i: usize, cutoff: f64) -> Option<(usize, usize)> {
+        let c = Self::padded(cutoff);
+        let b = &self.aabb;
+        let y = grid.origin[1] + (i as f64 + 0.5) * grid.resolution;
+        let gy = (b[1] - y).max(y - b[3]).max(0.0);
+        if gy > c {
+            return None;
+        }
+        let hw = (c * c - gy * gy).max(0.0).sqrt() * (1.0 + SLACK) + SLACK;
+        let (x0, r) = (grid.origin[0], grid.resolution);
+        let j0 = ((b[0] - hw - x0) / r - 0.5 - EPS_CELLS).ceil().max(0.0);
+        let j1 = ((b[2] + hw - x0) / r - 0.5 + EPS_CELLS).floor().min(grid.nx as f64 - 1.0);
+        if j0 > j1 {
+            return None;
+        }
+        Some((j0 as usize, j1 as usize))
+    }
+}
+
+/// `e^x` for `x <= 0`, within about 1 ulp of `f64::exp`, without branches or libm calls
+/// so that loops over rows vectorise. `x < -708` gives 0 (the true value is below 1e-307).
+/// `exp_nonpos(0.0) == 1.0` exactly.
+#[inline(always)]
+pub(crate) fn exp_nonpos(x: f64) -> f64 {
+    const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5·2^52: adding it rounds to an integer
+    // fdlibm's split of ln 2: LN2_HI has 32 trailing zero bits, so nf·LN2_HI is exact.
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+    let xc = if x < -708.0 { -708.0 } else { x };
+    let t = xc * std::f64::consts::LOG2_E + SHIFT;
+    let nf = t - SHIFT;
+    let r = (xc - nf * LN2_HI) - nf * LN2_LO; // |r| <= 0.347
+    // Taylor series of e^r to degree 13 (truncation below 5e-18 relative), by Estrin's
+    // scheme: short dependency chains, so consecutive cells overlap in the pipeline.
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let p01 = 1.0 + r;
+    let p23 = 0.5 + r * (1.0 / 6.0);
+    let p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
+    let p67 = 1.0 / 720.0 + r * (1.0 / 5_040.0);
+    let p89 = 1.0 / 40_320.0 + r * (1.0 / 362_880.0);
+    let p1011 = 1.0 / 3_628_800.0 + r * (1.0 / 39_916_800.0);
+    let p1213 = 1.0 / 479_001_600.0 + r * (1.0 / 6_227_020_800.0);
+    let p03 = p01 + r2 * p23;
+    let p47 = p45 + r2 * p67;
+    let p811 = p89 + r2 * p1011;
+    let p = (p03 + r4 * p47) + r8 * (p811 + r4 * p1213);
+    let n = (t.to_bits() as i64).wrapping_sub(SHIFT.to_bits() as i64);
+    let scale = f64::from_bits((n.wrapping_add(1023) as u64) << 52);
+    if x < -708.0 {
+        0.0
+    } else {
+        p * scale
+    }
+}
+
+/// `exp(-d / decay)` for a distance `d >= 0` and a decay length `decay > 0`, as
+/// `exp(-d · (1/decay))` so that loops hoist the division.
+#[inline(always)]
+pub(crate) fn falloff(d: f64, decay: f64) -> f64 {
+    exp_nonpos(-d * (1.0 / decay))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+    use proptest::prelude::*;
+
+    fn fp(rings: Vec<Vec<[f64; 2]>>) -> Footprint {
+        Footprint::new(&rings, 0).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// A star-shaped (hence simple) ring around `(cx, cy)`.
+    fn star(cx: f64, cy: f64, radii: &[f64], phase: f64) -> Vec<[f64; 2]> {
+        let n = radii.len();
+        (0..n)
+            .map(|k| {
+                let a = phase + std::f64::consts::TAU * k as f64 / n as f64;
+                [cx + radii[k] * a.cos(), cy + radii[k] * a.sin()]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn rectangles_are_detected() {
+        let p = Prepared::new(&fp(vec![vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]]), 0).unwrap_or_else(|e| panic!("{e}"));
+        assert!(matches!(p.parts.as_slice(), [Part::Rect(_)]));
+        let p = Prepared::new(&fp(vec![vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.5, 1.0]]]), 0).unwrap_or_else(|e| panic!("{e}"));
+        assert!(matches!(p.parts.as_slice(), [Part::Poly(_)]));
+    }
+
+    #[test]
+    fn centres_on_edges_are_at_zero() {
+        // Edges through cell centres (x = 0.25, 1.75; y = 0.25, 1.25) at r = 0.5.
+        let g = Grid::new([0.0, 0.0], 0.5, 4, 4).unwrap_or_else(|e| panic!("{e}"));
+        let sq = vec![[0.25, 0.25], [1.75, 0.25], [1.75, 1.25], [0.25, 1.25]];
+        let tri = vec![[0.25, 0.25], [1.75, 0.25], [1.75, 1.25], [0.25, 1.25], [0.1, 0.7]];
+        for ring in [sq, tri] {
+            let p = Prepared::new(&fp(vec![ring]), 0).unwrap_or_else(|e| panic!("{e}"));
+            let mut s = Scratch::default();
+            p.row_distances(&g, 2, 0, 4, &mut s); // y = 1.25, the top edge
+            assert_eq!(s.d, vec![0.0; 4]);
+            assert_eq!(p.distance(1.75, 0.75), 0.0);
+        }
+    }
+
+    #[test]
+    fn exp_is_within_an_ulp_or_two() {
+        let mut worst = 0.0f64;
+        for k in 0..196_000 {
+            let x = -(k as f64) * 3.6e-3 - (k % 7) as f64 * 1e-9;
+            let (got, want) = (exp_nonpos(x), x.exp());
+            worst = worst.max(((got - want) / want).abs());
+        }
+        assert!(worst <= 3.0 * f64::EPSILON, "worst relative error {worst:e}");
+        assert_eq!(exp_nonpos(0.0), 1.0);
+        assert_eq!(exp_nonpos(-0.0), 1.0);
+        assert_eq!(exp_nonpos(-709.0), 0.0);
+        assert_eq!(exp_nonpos(f64::NEG_INFINITY), 0.0);
+        assert!((exp_nonpos(-707.9) / (-707.9f64).exp() - 1.0).abs() < 1e-15);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+        /// The fast kernel equals parry's exact distance.
+        #[test]
+        fn kernel_matches_parry(
+            cx in -3.0..3.0f64, cy in -3.0..3.0f64,
+            radii in prop::collection::vec(0.2..2.0f64, 3..9),
+            phase in 0.0..6.3f64,
+            rect in any::<bool>(),
+            pts in prop::collection::vec((-6.0..6.0f64, -6.0..6.0f64), 40),
+        ) {
+            let ring = if rect {
+                vec![[cx, cy], [cx + radii[0], cy], [cx + radii[0], cy + radii[1]], [cx, cy + radii[1]]]
+            } else {
+                star(cx, cy, &radii, phase)
+            };
+            let two = vec![ring.clone(), star(cx + 1.0, cy - 0.5, &radii, phase + 0.3)];
+            for rings in [vec![ring], two] {
+                let f = fp(rings);
+                let p = Prepared::new(&f, 0).unwrap_or_else(|e| panic!("{e}"));
+                for &(x, y) in &pts {
+                    let want = f.distance(&Point2::new(x, y));
+                    let got = p.distance(x, y);
+                    prop_assert!((got - want).abs() <= 1e-12 * (1.0 + want), "({x}, {y}): {got} vs {want}");
+                }
+            }
+        }
+
+        /// Windows and row spans never miss a cell within the cut-off.
+        #[test]
+        fn spans_are_supersets(
+            cx in -1.0..3.0f64, cy in -1.0..3.0f64,
+            radii in prop::collection::vec(0.05..1.0f64, 3..7),
+            cutoff in 0.0..1.5f64,
+            res in 0.03..0.3f64,
+        ) {
+            let f = fp(vec![star(cx, cy, &radii, 0.1)]);
+            let p = Prepared::new(&f, 0).unwrap_or_else(|e| panic!("{e}"));
+            let g = Grid::new([0.0, 0.0], res, (2.0 / res) as usize + 1, (2.5 / res) as usize + 1).unwrap_or_else(|e| panic!("{e}"));
+            let w = p.window(&g, cutoff);
+            for i in 0..g.ny {
+                let span = p.row_span(&g, i, cutoff);
+                for j in 0..g.nx {
+                    if p.distance(g.center(i, j)[0], g.center(i, j)[1]) <= cutoff {
+                        let w = w.unwrap_or_else(|| panic!("no window"));
+                        prop_assert!(w.0 <= i && i <= w.1 && w.2 <= j && j <= w.3);
+                        let s = span.unwrap_or_else(|| panic!("no span"));
+                        prop_assert!(s.0 <= j && j <= s.1);
+                    }
+                }
+            }
+        }
+    }
+}
