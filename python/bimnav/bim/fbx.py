@@ -34,10 +34,23 @@ INSTALL_HINT = "reading FBX needs the Assimp library: apt-get install -y libassi
 def _pyassimp(path: str):
     try:
         import pyassimp
+        import pyassimp.errors
         import pyassimp.postprocess
-    except Exception as exc:  # noqa: BLE001 - pyassimp raises AssimpError when the library is missing
+    except (KeyboardInterrupt, SystemExit):
+        raise
+    except BaseException as exc:  # noqa: BLE001 - a missing library raises AssimpError, a BaseException
         raise load_error(path, f"{INSTALL_HINT} ({exc})") from None
     return pyassimp
+
+
+def _assimp_error(pyassimp) -> str:
+    """Assimp's last error message ("FBX-Tokenize ... out of range"), or ""."""
+    try:
+        fn = pyassimp.core._assimp_lib.dll.aiGetErrorString
+        fn.restype = ctypes.c_char_p
+        return (fn() or b"").decode("utf-8", "replace")
+    except Exception:  # noqa: BLE001 - only a nicer message
+        return ""
 
 
 def _metadata(scene) -> dict:
@@ -82,8 +95,8 @@ def read_fbx(path: str, opts: LoadOptions, progress: bool | None = None) -> Buil
     try:
         ctx = pyassimp.load(path, processing=flags)
         scene = ctx.__enter__()
-    except Exception as exc:  # noqa: BLE001
-        raise load_error(path, f"Assimp could not read it as FBX ({exc})") from None
+    except (Exception, pyassimp.errors.AssimpError) as exc:  # AssimpError derives from BaseException
+        raise load_error(path, f"Assimp could not read it as FBX ({_assimp_error(pyassimp) or exc})") from None
     try:
         meta = _metadata(scene)
         nodes: list[Node] = []

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .elements import ElementMesh, SliceStats, slice_elements
-from .errors import warn
+from .errors import load_error, warn
 from .families import family_from_node
 from .model import Building, Storey
 from .options import LoadOptions, unit_scale
@@ -124,8 +124,7 @@ def building_from_nodes(
     nodes = [n for n in nodes if len(n.vertices) and len(n.faces)]
     label = os.path.basename(path)
     if not nodes:
-        warn(path, "the file has no triangle meshes")
-        return Building(storeys=[Storey(name=MESH_STOREY, elevation=0.0, floor=0.0, id=MESH_STOREY)], source=path)
+        raise load_error(path, "the file holds no triangle meshes (empty, or not a mesh file)")
     scale = resolve_scale(path, nodes, opts.units, declared_scale, declared_name)
     up = detect_up(path, nodes, opts.up, up_convention)
     nodes = [Node(n.name, _to_z_up(n.vertices, up, scale), np.asarray(n.faces, dtype=np.int64)) for n in nodes]

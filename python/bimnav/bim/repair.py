@@ -53,6 +53,18 @@ def _polygons(geom: BaseGeometry) -> tuple[list[Polygon], bool]:
     return [], True  # a point or a line: a degenerate sliver
 
 
+def _make_valid(geom: BaseGeometry) -> BaseGeometry:
+    """``shapely.make_valid``, falling back to snapping to a 1 nm grid when GEOS gives up."""
+    try:
+        return shapely.make_valid(geom)
+    except shapely.errors.GEOSException:
+        pass
+    try:
+        return shapely.make_valid(shapely.set_precision(geom, 1e-9))
+    except shapely.errors.GEOSException:
+        return Polygon()
+
+
 def ring_is_simple(xy: np.ndarray) -> bool:
     """Does ``xy`` (N, 2) form a ring the core accepts (>= 3 points, simple, non-zero area)?"""
     if len(xy) < 3 or not np.all(np.isfinite(xy)):
@@ -79,14 +91,16 @@ def footprint_rings(geom: BaseGeometry | None, min_area: float = MIN_AREA) -> tu
         return [], False
     repaired = False
     if not geom.is_valid:
-        geom = shapely.make_valid(geom)
+        # Part by part: GEOS refuses to make a collection valid when its parts would mix dimensions.
+        parts = shapely.get_parts(geom) if geom.geom_type == "GeometryCollection" else [geom]
+        geom = shapely.GeometryCollection([_make_valid(p) for p in parts])
         repaired = True
     polys, dropped = _polygons(geom)
     repaired = repaired or dropped
     if not polys:
         return [], repaired
     outlines = [Polygon(p.exterior) for p in polys if p.exterior is not None and not p.is_empty]
-    outlines = [p if p.is_valid else shapely.make_valid(p) for p in outlines]
+    outlines = [p if p.is_valid else _make_valid(p) for p in outlines]
     merged, _ = _polygons(shapely.union_all(outlines)) if len(outlines) > 1 else (outlines, False)
     merged = [Polygon(p.exterior) for p in merged]
     merged.sort(key=lambda p: -p.area)
@@ -106,7 +120,7 @@ def footprint_rings(geom: BaseGeometry | None, min_area: float = MIN_AREA) -> tu
         xy = _ring_coords(simple)
         if not ring_is_simple(xy):
             repaired = True
-            fixed, _ = _polygons(shapely.make_valid(simple).buffer(0))
+            fixed, _ = _polygons(_make_valid(simple).buffer(0))
             for part in fixed:
                 if part.area >= min_area:
                     cand = _ring_coords(part)

@@ -63,8 +63,12 @@ def _ring(raw: Any, where: str, scale: float) -> np.ndarray:
             raise _Bad(f"{where}[{k}]", "coordinates must be finite numbers")
         pts.append(p)
     xy = np.asarray(pts, dtype=np.float64).reshape(-1, 2) * scale
-    if len(xy) > 1 and np.array_equal(xy[0], xy[-1]):
-        xy = xy[:-1]
+    if len(xy) > 1:  # drop repeated consecutive points and the closing point
+        keep = np.ones(len(xy), dtype=bool)
+        keep[1:] = np.any(xy[1:] != xy[:-1], axis=1)
+        xy = xy[keep]
+        if len(xy) > 1 and np.array_equal(xy[0], xy[-1]):
+            xy = xy[:-1]
     if len(xy) < 3:
         raise _Bad(where, f"needs at least 3 points, got {len(xy)}")
     return xy
