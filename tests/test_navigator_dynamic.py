@@ -151,3 +151,15 @@ def test_plans_during_concurrent_mutations_see_one_consistent_state(scene):
         stop.set()
         t.join()
     assert all(c in (states[0], states[1]) for c in costs)
+
+
+def test_a_published_snapshot_never_changes(scene):
+    nav = navigator(scene)
+    field, blocked = nav.field, nav.blocked
+    f0, b0 = field.copy(), blocked.copy()
+    nav.observe("Forklift", FORKLIFT, id="f1")
+    nav.tell(DANGEROUS, authority=2)
+    np.testing.assert_array_equal(field, f0)
+    np.testing.assert_array_equal(blocked, b0)
+    assert not field.flags.writeable and not blocked.flags.writeable
+    assert not np.array_equal(nav.field, f0)

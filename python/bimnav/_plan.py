@@ -9,6 +9,7 @@ grid ``[row, col] = [y, x]`` indices.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -66,7 +67,6 @@ class Plan:
     mdo: float
     cost: float
     field_integral: float
-    mean_clearance: float
     expansions: tuple[int, ...]
     coefficients: dict[str, float]
     room_coefficients: dict[RoomKey, float]
@@ -75,6 +75,17 @@ class Plan:
     params: dict[str, Any]
     seconds: float
     previous: PlanSummary | None = field(default=None, compare=False)
+    obstacles: Any = field(default=None, compare=False, repr=False)  # footprints the MDO was measured to
+
+    @cached_property
+    def mean_clearance(self) -> float:
+        """Mean distance from the path's vertices to the nearest obstacle, metres (computed
+        on first use: it is a distance per vertex and object)."""
+        from .grid import vertex_clearances
+
+        if self.obstacles is None or len(self.obstacles) == 0:
+            return float("inf")
+        return float(np.mean(vertex_clearances(self.path, self.obstacles)))
 
     @property
     def points(self) -> np.ndarray:

@@ -120,12 +120,12 @@ class ExperimentResult:
                                             (f"(b) dangerous prompt: {danger.prompt!r}", danger.field),
                                             (f"(c) safe prompt: {safe.prompt!r}", safe.field)], *scene)
         files += plots.save(fig, out / "fig3_fields.png")
-        for number, s, title in ((4, base, "Baseline path calculated by A*"),
-                                 (5, safe, "Calculated path given the safe prompt"),
-                                 (6, danger, "Calculated path given the dangerous prompt")):
+        for k, (number, s, title) in enumerate(((4, base, "Baseline path calculated by A*"),
+                                                (5, safe, "Calculated path given the safe prompt"),
+                                                (6, danger, "Calculated path given the dangerous prompt"))):
             label = plots.path_label(s.name if s.prompt is None else f"{s.name} ({s.plan.planner})", s.plan)
             fig = plots.path_figure(nav.grid, s.field, [(label, s.plan.path)], s.plan.start, s.plan.goal, *scene,
-                                    title=title, vmax=vmax)
+                                    title=title, vmax=vmax, colors=plots.PATH_COLORS[k:])
             files += plots.save(fig, out / f"fig{number}_{s.name}.png")
         paths = [(plots.path_label(s.name, s.plan), s.plan.path) for s in self.scenarios]
         fig = plots.path_figure(nav.grid, base.field, paths, base.plan.start, base.plan.goal, *scene,

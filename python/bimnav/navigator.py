@@ -44,19 +44,27 @@ DIRECT = "<direct evidence>"  # the prompt text recorded for evidence given with
 
 @dataclass(frozen=True)
 class NavParams:
-    """How coefficients become a field and the field becomes a path; chosen once (see
-    docs/navigator.md, "Defaults"), never per prompt.
+    """How coefficients become a field and the field becomes a path. Chosen once, from
+    first principles and the paper (docs/navigator.md, "Defaults"), never per prompt.
 
-    - ``mode``: ``"k_rep"`` uses the coefficient p as the paper's k_rep (gain =
-      ``base_gain``·p, reach ``d_max``); ``"d_max"`` uses it as D_max (gain = ``base_gain``,
-      reach p·``d_max``).
-    - ``base_gain``: field value at an object's surface for p = 1 (dimensionless).
-    - ``d_max``: reach of the field, metres (the paper's D_max threshold).
-    - ``decay``: λ in ``exp(-D/λ)``, metres; 1 m is the paper's ``e^-D``.
-    - ``gamma``: edge cost ``s·(1 + γ·G)``; γ·G is the extra cost per metre travelled.
-    - ``kappa``: SMHA*'s inadmissible heuristic ``h0 + κ·G`` (metres); ``None`` = γ·λ,
+    - ``mode``: ``"k_rep"`` (default) uses the coefficient p as the paper's k_rep (gain =
+      ``base_gain``·p, reach ``d_max``); ``"d_max"`` uses it as D_max (gain =
+      ``base_gain``, reach p·``d_max``).
+    - ``base_gain`` = 1: the field equals the paper's EPF (dimensionless; G = p at an
+      object's surface).
+    - ``d_max`` = 2 m: the paper's cut-off, where ``exp(-D/λ)`` has fallen to e^-4 ≈ 2%
+      (an "extremely small value", as the paper asks of it).
+    - ``decay`` λ = 0.5 m: the length over which a danger fades, the scale of BIM-vs-site
+      placement and localisation error that the paper's EPF is meant to absorb (λ = 1 m
+      would make the paper's 2 m cut-off remove 13.5% of the peak).
+    - ``gamma`` γ = 0.5: edge cost ``s·(1 + γ·G)``; a metre at the surface of a certainly
+      dangerous object costs 1.5 m, and a route can grow at most by the factor
+      ``1 + γ·Ḡ`` (Ḡ the mean field along its shortest version).
+    - ``kappa`` κ: SMHA*'s inadmissible heuristic ``h0 + κ·G`` in metres; ``None`` = γ·λ,
       the extra cost of leaving a field of value G that decays over λ.
-    - ``w1``, ``w2``: SMHA* weights; its cost is within ``w1·w2`` of the optimum.
+    - ``w1`` = 1.1, ``w2`` = 1: the field-aware queue never runs ahead of the anchor, and
+      the cost stays within 10% (``w1·w2``) of the optimum, for a 10-30x smaller search
+      on large maps than the exact ``risk`` planner.
     - ``cost``: ``"multiplicative"`` (resolution-independent) or ``"additive"``.
     """
 
@@ -66,7 +74,7 @@ class NavParams:
     decay: float = 0.5
     gamma: float = 0.5
     kappa: float | None = None
-    w1: float = 1.0
+    w1: float = 1.1
     w2: float = 1.0
     cost: str = "multiplicative"
 
@@ -148,6 +156,7 @@ class Navigator:
         self.belief = self._new_belief()
         self._blocked = self._static_blocked.copy()
         self._field = np.zeros(self.grid.shape)
+        self._shared: set[str] = set()  # private arrays a published snapshot views
         self._coefs: dict[tuple[str, str | None], float] = {}
         self._stale = True  # the field needs a re-weight before the next snapshot
 
@@ -207,7 +216,8 @@ class Navigator:
         coefs = self._room_coefficients()
         weights = {group: self._weights(coefs[key]) for key, group in self._groups.items()}
         field = self._model.evaluate({g: w[0] for g, w in weights.items()}, {g: w[1] for g, w in weights.items()})
-        self._field = np.array(field, dtype=np.float64, order="C", copy=True)
+        self._field = np.ascontiguousarray(field, dtype=np.float64)  # a fresh array from the core
+        self._shared.discard("field")
         self._coefs = coefs
         self._stale = False
 
@@ -216,12 +226,21 @@ class Navigator:
         if self._stale:
             return  # the next re-weight covers it
         gain, d_max = self._weights(self._coefs[(obj.family, obj.room)])
-        self._model.apply(obj.model_id, self._field, gain, d_max, sign)
+        self._model.apply(obj.model_id, self._own("field"), gain, d_max, sign)
 
     def _reblock(self, obj: Any) -> None:
         """Refresh the occupancy on one observed object's window."""
         rows, cols = obj.rows, obj.cols
-        self._blocked[rows, cols] = self._static_blocked[rows, cols] | (self._dynamic.count[rows, cols] > 0)
+        self._own("blocked")[rows, cols] = self._static_blocked[rows, cols] | (self._dynamic.count[rows, cols] > 0)
+
+    def _own(self, name: str) -> np.ndarray:
+        """The private ``field`` or ``blocked`` array, copied first if a snapshot shares it
+        (copy on write: a published snapshot never changes)."""
+        attr = f"_{name}"
+        if name in self._shared:
+            setattr(self, attr, getattr(self, attr).copy())
+            self._shared.discard(name)
+        return getattr(self, attr)
 
     def _snap(self) -> _Snapshot:
         """The current state as read-only copies, rebuilt only after a mutation."""
@@ -230,9 +249,10 @@ class Navigator:
             return snap
         if self._stale:
             self._reweight()
-        field, blocked = self._field.copy(), self._blocked.copy()
+        field, blocked = self._field.view(), self._blocked.view()  # read-only views, shared
         field.setflags(write=False)
         blocked.setflags(write=False)
+        self._shared = {"field", "blocked"}
         post = self.belief.posterior
         fps = self.scene.footprints + self._dynamic.footprints()
         native = _grid.Footprints(fps) if self._dynamic.objects else self._static_fps
@@ -441,12 +461,11 @@ class Navigator:
         cells = np.asarray(path.cells)
         fps = s.native_footprints
         mdo = float(_grid.clearance(points, fps)) if s.footprints else float("inf")
-        mean_c = float(np.mean(_grid.vertex_clearances(points, fps))) if s.footprints else float("inf")
         key = (tuple(map(float, start)), tuple(map(float, goal)))
         plan = Plan(points, cells, key[0], key[1], planner, float(path.length), mdo, float(path.cost),
-                    float(_grid.field_integral(self.grid, s.field, cells)), mean_c,
+                    float(_grid.field_integral(self.grid, s.field, cells)),
                     tuple(int(e) for e in path.expansions), dict(s.coefficients), dict(s.room_coefficients),
-                    dict(self.priors), s.prompts, asdict(self.params), seconds)
+                    dict(self.priors), s.prompts, asdict(self.params), seconds, obstacles=fps)
         with self._lock:
             prev = self._last.get(key)
             self._last[key] = plan.summary()

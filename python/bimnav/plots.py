@@ -20,14 +20,15 @@ PATH_COLORS = ("#1b1b1b", "#1f77b4", "#d62728", "#2ca02c", "#9467bd")
 MAX_LABELLED_OBJECTS = 30
 
 
-def new_figure(grid: Any, panels: int = 1, width: float = 7.0) -> tuple[Any, list[Any]]:
-    """A Figure with ``panels`` stacked axes sized to the grid's aspect ratio (inches)."""
+def new_figure(grid: Any, panels: int = 1, width: float = 7.0, legend: bool = False) -> tuple[Any, list[Any]]:
+    """A Figure with ``panels`` stacked axes sized to the grid's aspect ratio (inches);
+    ``legend`` leaves room for a legend under the axes."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     x0, x1, y0, y1 = grid.extent
     aspect = (y1 - y0) / max(x1 - x0, 1e-9)
-    height = panels * (width * 0.82 * aspect + 0.7) + 0.3
+    height = panels * (width * 0.82 * aspect + 0.8) + 0.3 + (1.0 if legend else 0.0)
     fig = Figure(figsize=(width, min(max(height, 2.5), 22.0)), layout="constrained")
     FigureCanvasAgg(fig)
     axes = [fig.add_subplot(panels, 1, k + 1) for k in range(panels)]
@@ -58,9 +59,8 @@ def draw_scene(ax: Any, footprints: Sequence[Any], families: Sequence[str] | Non
     for name, fp in rooms:
         for ring in _polygons(fp):
             ax.add_patch(Patch(ring, closed=True, fill=False, ls="--", lw=0.8, ec="0.35", zorder=2))
-        ring = _polygons(fp)[0]
-        cx, cy = ring.mean(axis=0)
-        ax.text(cx, cy, name, color="0.3", fontsize=8, style="italic", ha="center", va="center", zorder=2, alpha=0.8)
+        x0, y1 = np.vstack(_polygons(fp))[:, 0].min(), np.vstack(_polygons(fp))[:, 1].max()
+        ax.text(x0 + 0.1, y1 - 0.1, name, color="0.25", fontsize=8, style="italic", ha="left", va="top", zorder=2)
     label = families is not None and len(footprints) <= MAX_LABELLED_OBJECTS
     for k, fp in enumerate(footprints):
         rings = _polygons(fp)
@@ -72,11 +72,12 @@ def draw_scene(ax: Any, footprints: Sequence[Any], families: Sequence[str] | Non
                     fontweight="bold")
 
 
-def draw_paths(ax: Any, paths: Sequence[tuple[str, np.ndarray]], start: Any = None, goal: Any = None) -> None:
+def draw_paths(ax: Any, paths: Sequence[tuple[str, np.ndarray]], start: Any = None, goal: Any = None,
+               colors: Sequence[str] = PATH_COLORS) -> None:
     """Paths as lines (label holds the metrics), start and goal markers, and the legend."""
     for k, (label, pts) in enumerate(paths):
         pts = np.asarray(pts, dtype=float)
-        ax.plot(pts[:, 0], pts[:, 1], color=PATH_COLORS[k % len(PATH_COLORS)], lw=2.0,
+        ax.plot(pts[:, 0], pts[:, 1], color=colors[k % len(colors)], lw=2.0,
                 ls="--" if k == 0 and len(paths) > 1 else "-", label=label, zorder=5)
     if start is not None:
         ax.plot(*start, marker="o", ms=9, mfc="#2ca02c", mec="black", ls="none", label="start", zorder=6)
@@ -116,13 +117,14 @@ def field_figure(grid: Any, fields: Sequence[tuple[str, np.ndarray]], footprints
 
 def path_figure(grid: Any, field: np.ndarray | None, paths: Sequence[tuple[str, np.ndarray]], start: Any, goal: Any,
                 footprints: Sequence[Any], families: Sequence[str] | None = None,
-                rooms: Sequence[tuple[str, Any]] = (), title: str | None = None, vmax: float | None = None) -> Any:
+                rooms: Sequence[tuple[str, Any]] = (), title: str | None = None, vmax: float | None = None,
+                colors: Sequence[str] = PATH_COLORS) -> Any:
     """Paths over the field (or over a white map when ``field`` is None)."""
-    fig, (ax,) = new_figure(grid)
+    fig, (ax,) = new_figure(grid, legend=True)
     if field is not None:
         draw_field(ax, grid, field, vmax=vmax)
     draw_scene(ax, footprints, families, rooms)
-    draw_paths(ax, paths, start, goal)
+    draw_paths(ax, paths, start, goal, colors)
     finish(ax, grid, title)
     return fig
 

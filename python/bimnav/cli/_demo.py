@@ -45,5 +45,5 @@ def cmd_demo(args: Any) -> int:
     print()
     for name, ok in result.checks().items():
         print(f"{'PASS' if ok else 'FAIL'}  {name}")
-    print(f"\nfigures in {out}/ ({len(result.figures)} files, each at 1x and @2x); {seconds:.1f} s")
+    print(f"\n{len(result.figures) // 2} figures in {out}/ (each as .png and @2x.png); {seconds:.1f} s")
     return 0
