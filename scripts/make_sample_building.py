@@ -13,7 +13,7 @@ reader must walk the decomposition recursively).
 
 Layout, world metres (x east, y north, z up); the room's inner faces are x = 0..6, y = 0..4::
 
-    y=4.2 +------------------------------- north wall --------------------------------+
+  y=4.225 +------------------------------- north wall --------------------------------+
           |                                                                          |
     y=3.0 |              +--------+                                                  |
           |  +-------+   | Robot  |  +---------+        free floor north of the row  |
@@ -26,18 +26,19 @@ Layout, world metres (x east, y north, z up); the room's inner faces are x = 0..
     y=0   +--door--+---------------------------------- south wall -------------------+
           x=0.2..1.1 door gap (IfcDoor "Door", open by default)                   x=6
 
-=========  ===============================  ==========  ========  ===================
-family     IFC (type name = family)          x range     y range   z range (height)
-=========  ===============================  ==========  ========  ===================
-Wall       IfcWall / IfcWallType "Wall"      around the room, 0.2 m thick, 2.7 m high
-Door       IfcDoor / IfcDoorType "Door"      0.2-1.1     -0.2-0    0-2.1 (in the gap)
-Grinder    IfcBuildingElementProxy(Type)     1.85-2.35   2.4-2.8   0-0.9
-Robot      IfcBuildingElementProxy(Type)     2.70-3.30   2.4-3.0   0-1.2
-Chainsaw   IfcBuildingElementProxy(Type)     3.55-4.15   2.4-2.7   0-0.6
-Chair      IfcFurniture / IfcFurnitureType   2.00-2.45   0.7-1.15  0-0.9
-Chair      IfcFurniture / IfcFurnitureType   3.40-3.85   0.7-1.15  0-0.9
-(floor)    IfcSlab FLOOR "Floor"             -0.2-6.2    -0.2-4.2  -0.2-0
-=========  ===============================  ==========  ========  ===================
+===========  ================================  ==============  ==============  ===========
+family       IFC entity / type (name = family)  x range (m)     y range (m)     z range (m)
+===========  ================================  ==============  ==============  ===========
+Wall (x5)    IfcWall / IfcWallType             around the room, 0.225 m thick   0 - 2.7
+Door         IfcDoor / IfcDoorType             0.2 - 1.1       -0.1375 - -0.0875  0 - 2.1
+Grinder      IfcBuildingElementProxy(Type)     1.85 - 2.35     2.4 - 2.8       0 - 0.9
+Robot        IfcBuildingElementProxy(Type)     2.70 - 3.30     2.4 - 3.0       0 - 1.2
+Chainsaw     IfcBuildingElementProxy(Type)     3.55 - 4.15     2.4 - 2.7       0 - 0.6
+Chair        IfcFurniture / IfcFurnitureType   2.00 - 2.45     0.7 - 1.15      0 - 0.9
+Chair        IfcFurniture / IfcFurnitureType   3.40 - 3.85     0.7 - 1.15      0 - 0.9
+(floor)      IfcSlab FLOOR / IfcSlabType       -0.225 - 6.225  -0.225 - 4.225  -0.2 - 0
+(room)       IfcSpace "Room A" ("Workshop")    0 - 6           0 - 4           0 - 2.7
+===========  ================================  ==============  ==============  ===========
 
 The paper's experiment (reproduced elsewhere on this file): the robot goes from the start
 S = (1.35, 2.0) to the goal G = (4.65, 2.0), 3.30 m apart (paper baseline: 3.286 m).
@@ -52,6 +53,9 @@ S = (1.35, 2.0) to the goal G = (4.65, 2.0), 3.30 m apart (paper baseline: 3.286
 - S and G are at least 0.6 m from every object and 1.35 m from every wall.
 - Every object is 0.3-0.6 m in plan and 0.6-1.2 m tall, so a plane cut at 0.3 m and a band cut
   over 0.05-1.0 m both see all of them.
+- The storey's bounds are (-0.225, -0.225, 6.225, 4.225), so ``Storey.grid(0.05, margin=0.5)``
+  has cell centres exactly on S and G and on the line y = 2.0: an 8-connected A* on that grid
+  finds the straight 3.30 m path with a clearance of exactly 0.40 m.
 """
 
 from __future__ import annotations
@@ -75,17 +79,18 @@ import ifcopenshell.api.unit  # noqa: F401 - api.<module> needs the submodules i
 
 OUT = Path(__file__).resolve().parents[1] / "python" / "bimnav" / "data" / "sample_building.ifc"
 WALL_HEIGHT = 2.7
-WALL_THICKNESS = 0.2
+WALL_THICKNESS = 0.225  # a 9-inch wall; it also puts 5 cm grid cell centres on S and G
 
 # name, IFC class, type class, family (= type name), (xmin, ymin, zmin), (dx, dy, dz), container
+T = WALL_THICKNESS
 ELEMENTS = [
-    ("Wall-South-West", "IfcWall", "IfcWallType", "Wall", (-0.2, -0.2, 0.0), (0.4, 0.2, WALL_HEIGHT), "storey"),
-    ("Wall-South-East", "IfcWall", "IfcWallType", "Wall", (1.1, -0.2, 0.0), (5.1, 0.2, WALL_HEIGHT), "storey"),
-    ("Wall-North", "IfcWall", "IfcWallType", "Wall", (-0.2, 4.0, 0.0), (6.4, 0.2, WALL_HEIGHT), "storey"),
-    ("Wall-West", "IfcWall", "IfcWallType", "Wall", (-0.2, 0.0, 0.0), (0.2, 4.0, WALL_HEIGHT), "storey"),
-    ("Wall-East", "IfcWall", "IfcWallType", "Wall", (6.0, 0.0, 0.0), (0.2, 4.0, WALL_HEIGHT), "storey"),
-    ("Door-1", "IfcDoor", "IfcDoorType", "Door", (0.2, -0.125, 0.0), (0.9, 0.05, 2.1), "storey"),
-    ("Floor-1", "IfcSlab", "IfcSlabType", "Floor", (-0.2, -0.2, -0.2), (6.4, 4.4, 0.2), "storey"),
+    ("Wall-South-West", "IfcWall", "IfcWallType", "Wall", (-T, -T, 0.0), (0.2 + T, T, WALL_HEIGHT), "storey"),
+    ("Wall-South-East", "IfcWall", "IfcWallType", "Wall", (1.1, -T, 0.0), (4.9 + T, T, WALL_HEIGHT), "storey"),
+    ("Wall-North", "IfcWall", "IfcWallType", "Wall", (-T, 4.0, 0.0), (6.0 + 2 * T, T, WALL_HEIGHT), "storey"),
+    ("Wall-West", "IfcWall", "IfcWallType", "Wall", (-T, 0.0, 0.0), (T, 4.0, WALL_HEIGHT), "storey"),
+    ("Wall-East", "IfcWall", "IfcWallType", "Wall", (6.0, 0.0, 0.0), (T, 4.0, WALL_HEIGHT), "storey"),
+    ("Door-1", "IfcDoor", "IfcDoorType", "Door", (0.2, -T / 2 - 0.025, 0.0), (0.9, 0.05, 2.1), "storey"),
+    ("Floor-1", "IfcSlab", "IfcSlabType", "Floor", (-T, -T, -0.2), (6.0 + 2 * T, 4.0 + 2 * T, 0.2), "storey"),
     ("Grinder-1", "IfcBuildingElementProxy", "IfcBuildingElementProxyType", "Grinder", (1.85, 2.4, 0.0), (0.5, 0.4, 0.9), "space"),
     ("Robot-1", "IfcBuildingElementProxy", "IfcBuildingElementProxyType", "Robot", (2.7, 2.4, 0.0), (0.6, 0.6, 1.2), "space"),
     ("Chainsaw-1", "IfcBuildingElementProxy", "IfcBuildingElementProxyType", "Chainsaw", (3.55, 2.4, 0.0), (0.6, 0.3, 0.6), "space"),

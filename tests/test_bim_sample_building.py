@@ -60,7 +60,7 @@ def test_contents(building):
             side = math.sqrt(area(o.footprint))
             assert 0.3 <= side <= 0.8 and 0.5 <= o.z_range[1] - o.z_range[0] <= 1.2
     check_native(s.footprints())
-    assert s.bounds == pytest.approx((-0.2, -0.2, 6.2, 4.2))
+    assert s.bounds == pytest.approx((-0.225, -0.225, 6.225, 4.225))
 
 
 def test_types_carry_the_family_names():
@@ -108,7 +108,7 @@ def test_doors_open_by_default_and_closed_on_request(building):
     closed = bimnav.load(sample_path(), cache=False, doors="closed")
     assert closed.families()["Door"] == 1
     door = next(o for o in closed.objects if o.family == "Door")
-    assert _shape(door).bounds == pytest.approx((0.2, -0.125, 1.1, -0.075))
+    assert _shape(door).bounds == pytest.approx((0.2, -0.1375, 1.1, -0.0875))
 
 
 def test_floor_slab_option(building):
@@ -124,7 +124,7 @@ def test_millimetre_units_and_far_from_origin(tmp_path):
     near = bimnav.load(sample_path(), cache=False)
     s, s0 = far.storeys[0], near.storeys[0]
     assert s.elevation == 0.0 and s.floor == pytest.approx(30.0)  # attribute vs world height
-    assert s.bounds == pytest.approx((499_999.8, 3_999_999.8, 500_006.2, 4_000_004.2))
+    assert s.bounds == pytest.approx((499_999.775, 3_999_999.775, 500_006.225, 4_000_004.225))
     for a, b in zip(s.objects, s0.objects):
         assert a.name == b.name
         for ra, rb in zip(a.footprint, b.footprint):
@@ -133,16 +133,28 @@ def test_millimetre_units_and_far_from_origin(tmp_path):
 
 
 def test_grid_covers_the_model_not_the_origin(tmp_path):
-    pytest.importorskip("bimnav.grid")
     path = tmp_path / "far.ifc"
     generator().build(origin=(500_000.0, 4_000_000.0, 0.0)).write(str(path))
     s = bimnav.load(path, cache=False).storeys[0]
     grid = s.grid(resolution=0.05, margin=0.5)
-    x0, y0 = grid.origin
+    assert grid.origin == pytest.approx((499_999.775 - 0.5, 3_999_999.775 - 0.5))
     ny, nx = grid.shape
-    assert (x0, y0) == pytest.approx((499_999.8 - 0.5, 3_999_999.8 - 0.5))
-    assert nx * 0.05 >= 6.4 + 1.0 - 1e-9 and nx * 0.05 < 6.4 + 1.0 + 0.05 + 1e-9
-    assert ny * 0.05 >= 4.4 + 1.0 - 1e-9 and ny < 200
+    # 6.45 m x 4.45 m plus 2 x 0.5 m of margin at 5 cm (one more cell for rounding at 4e6 m),
+    # not a grid grown from the origin.
+    assert nx in (149, 150) and ny in (109, 110)
+
+
+def test_baseline_path_is_the_papers(building):
+    """On the storey's own grid, A* goes straight: 3.30 m at exactly 0.40 m clearance."""
+    s = building.storeys[0]
+    grid = s.grid(resolution=0.05, margin=0.5)
+    assert grid.cell_center(*grid.cell_of(*SAMPLE_START)) == pytest.approx(SAMPLE_START)
+    assert grid.cell_center(*grid.cell_of(*SAMPLE_GOAL)) == pytest.approx(SAMPLE_GOAL)
+    if not hasattr(bimnav._bimnav, "plan"):
+        pytest.skip("the native planner is not built")
+    fps = s.footprints()
+    path = grid.plan(SAMPLE_START, SAMPLE_GOAL, blocked=grid.occupancy(fps, robot_radius=0.15))
+    assert path.length == pytest.approx(3.30, abs=1e-9) and path.clearance(fps) == pytest.approx(0.40, abs=1e-9)
 
 
 def test_storey_lookup(building):
