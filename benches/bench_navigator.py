@@ -114,11 +114,12 @@ def machine() -> str:
 
 
 def markdown(results: list[dict], where: str) -> str:
-    rows = ["| planner | grid | objects | tell + replan | of which re-weight | search | move + replan | of which move | "
-            "snapshot | search | expansions |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    rows = ["| planner | grid | objects | tell + replan | tell | re-weight | plan() | move + replan | move | "
+            "snapshot | plan() | expansions |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in results:
         t, m = r["tell"], r["move"]
-        rows.append(f"| {r['planner']} | {r['n']}² | {r['objects']} | **{t['total_ms']:.1f} ms** | {t['reweight_ms']:.1f} | "
+        rows.append(f"| {r['planner']} | {r['n']}² | {r['objects']} | **{t['total_ms']:.1f} ms** | {t['tell_ms']:.1f} | "
+                    f"{t['reweight_ms']:.1f} | "
                     f"{t['search_ms']:.1f} | **{m['total_ms']:.1f} ms** | {m['move_ms']:.1f} | {m['snapshot_ms']:.1f} | "
                     f"{m['search_ms']:.1f} | {r['expansions']} |")
     return f"{where}\n\n" + "\n".join(rows) + "\n"
