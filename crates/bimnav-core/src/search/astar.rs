@@ -9,7 +9,7 @@ use super::cost::{with_cost, EdgeCost};
 use super::heuristic::{Euclid, Heuristic};
 use super::moves::{allowed, Moves, DI, DJ};
 use super::queue::{Entry, MinHeap};
-use super::table::{trivial, SearchTable, CLOSED, SEEN};
+use super::table::{trivial, SearchTable, CLOSED};
 use super::{validate, PathResult, SearchParams};
 use crate::error::{Error, Result};
 use crate::grid::Grid;
@@ -62,12 +62,13 @@ pub fn astar(
     if start == goal {
         return Ok(trivial(start, 1));
     }
-    let h = Euclid::new(goal, grid.resolution);
+    let h = Euclid::new((goal.0 + 1, goal.1 + 1), grid.resolution); // padded frame
     with_cost!(field, params, |c| best_first(grid, blocked, start, goal, c, h, params.max_expansions, cancel))
 }
 
 /// Best-first search on `g + h` from `start` to `goal` (validated, distinct) over the
-/// 8-connected free cells, with edge cost `cost` and a consistent heuristic `heur`.
+/// 8-connected free cells, with edge cost `cost` and a consistent heuristic `heur`
+/// (evaluated in the table's padded frame).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn best_first<C: EdgeCost, H: Heuristic>(
     grid: &Grid,
@@ -81,23 +82,22 @@ pub(crate) fn best_first<C: EdgeCost, H: Heuristic>(
 ) -> Result<PathResult> {
     let mut t = SearchTable::new(grid, blocked, 1)?;
     let nx = grid.nx;
-    let moves = Moves::new(t.width, grid.resolution);
+    let moves = Moves::new(t.width, nx, grid.resolution);
     let mut open = MinHeap::with_capacity(4096);
-    let (si, sj) = (start.0 as u32, start.1 as u32);
-    let ps = t.pid(si, sj);
+    let ps = t.pid(start.0 as u32, start.1 as u32);
     t.reach(ps, t.state[ps], 0.0, 0);
-    open.push(Entry { key: heur.h(si, sj), g: 0.0, i: si, j: sj });
+    open.push(Entry::new(heur.h(start.0 as u32 + 1, start.1 as u32 + 1), 0.0, ps as u32));
     let pgoal = t.pid(goal.0 as u32, goal.1 as u32);
     let mut g_goal = f64::INFINITY;
     let mut expansions: u64 = 0;
 
     while let Some(e) = open.pop() {
-        let p = t.pid(e.i, e.j);
+        let p = e.id() as usize;
         let s = t.state[p];
         if s & CLOSED != 0 {
             continue; // stale entry
         }
-        if g_goal <= e.key {
+        if g_goal <= e.key() {
             return t.path(nx, start, goal, &moves, cost, vec![expansions]);
         }
         if max_expansions > 0 && expansions >= max_expansions {
@@ -108,25 +108,24 @@ pub(crate) fn best_first<C: EdgeCost, H: Heuristic>(
         }
         expansions += 1;
         t.state[p] = s | CLOSED;
-        let gu = t.g[p];
-        let mut m = allowed(t.free_bits(p));
+        let gu = t.g(p);
+        let (pi, pj) = t.padded_coords(p);
+        let v = (pi as usize - 1) * nx + (pj as usize - 1);
+        let (free, closed) = t.neighbour_bits(p, CLOSED);
+        let mut m = allowed(free) & !closed;
         while m != 0 {
-            let d = m.trailing_zeros();
+            let d = m.trailing_zeros() as usize;
             m &= m - 1;
-            let q = (p as isize + moves.off[d as usize]) as usize;
+            let q = (p as isize + moves.off[d]) as usize;
             let sq = t.state[q];
-            if sq & CLOSED != 0 {
-                continue;
-            }
-            let vi = (e.i as i32 + DI[d as usize]) as u32;
-            let vj = (e.j as i32 + DJ[d as usize]) as u32;
-            let ng = gu + cost.cost(moves.step[d as usize], vi as usize * nx + vj as usize);
-            if sq & SEEN == 0 || ng < t.g[q] {
-                t.reach(q, sq, ng, d);
+            let ng = gu + cost.cost(moves.step[d], (v as isize + moves.grid_off[d]) as usize);
+            if t.improves(q, sq, ng) {
+                t.reach(q, sq, ng, d as u32);
                 if q == pgoal {
                     g_goal = ng;
                 }
-                open.push(Entry { key: ng + heur.h(vi, vj), g: ng, i: vi, j: vj });
+                let h = heur.h((pi as i32 + DI[d]) as u32, (pj as i32 + DJ[d]) as u32);
+                open.push(Entry::new(ng + h, ng, q as u32));
             }
         }
     }

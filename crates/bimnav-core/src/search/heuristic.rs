@@ -12,6 +12,9 @@
 //! All are computed on the fly from the cell's `(row, col)`: no grid-sized allocation.
 
 /// A heuristic A* can use: cheap, evaluated at every push.
+///
+/// Cells are given as `(row, col)` in whatever frame the goal was given in (the searches
+/// use the padded frame of their table, shifted by one row and one column).
 pub(crate) trait Heuristic: Copy {
     /// Estimate from cell `(i, j)` to the goal, metres of cost.
     fn h(&self, i: u32, j: u32) -> f64;
@@ -26,7 +29,8 @@ pub(crate) struct Euclid {
 }
 
 impl Euclid {
-    /// Distance to goal cell `goal = (row, col)` on a grid of cell side `r` metres.
+    /// Distance to goal cell `goal = (row, col)` on a grid of cell side `r` metres
+    /// (`|Δcentre| = r·|Δ(row, col)|`).
     pub fn new(goal: (usize, usize), r: f64) -> Self {
         Euclid { gi: goal.0 as f64, gj: goal.1 as f64, r }
     }

@@ -24,11 +24,14 @@ use super::cost::{with_cost, EdgeCost};
 use super::heuristic::{inadmissible_set, Euclid, Heuristic, Inadmissible};
 use super::moves::{allowed, Moves, DI, DJ};
 use super::queue::{Entry, MinHeap};
-use super::table::{trivial, SearchTable, CLOSED, CLOSED_INAD, OPEN0, SEEN};
+use super::table::{trivial, SearchTable, CLOSED, CLOSED_INAD, OPEN0};
 use super::{validate, PathResult, SearchParams};
 use crate::error::{Error, Result};
 use crate::grid::Grid;
 use std::sync::atomic::AtomicBool;
+
+/// The anchor is compacted only once it holds at least this many entries.
+const COMPACT_MIN: usize = 1 << 12;
 
 /// Shared Multi-Heuristic A*: anchor Euclidean, plus `h0 + κ·G` (when a field is given)
 /// and each of `extra` (row-major `ny*nx` arrays, metres).
@@ -102,47 +105,66 @@ fn smha<C: EdgeCost>(
     let n = hs.len();
     let mut t = SearchTable::new(grid, blocked, 1 + n)?;
     let nx = grid.nx;
-    let moves = Moves::new(t.width, grid.resolution);
-    let h0 = Euclid::new(goal, grid.resolution);
+    let moves = Moves::new(t.width, nx, grid.resolution);
+    let h0 = Euclid::new((goal.0 + 1, goal.1 + 1), grid.resolution); // padded frame
     let (w1, w2, max) = (params.w1, params.w2, params.max_expansions);
     let mut open: Vec<MinHeap> = (0..=n).map(|_| MinHeap::with_capacity(4096)).collect();
     let mut counts = vec![0u64; n + 1];
     let mut total: u64 = 0;
 
-    let (si, sj) = (start.0 as u32, start.1 as u32);
-    let ps = t.pid(si, sj);
+    let ps = t.pid(start.0 as u32, start.1 as u32);
     t.reach(ps, t.state[ps] | OPEN0, 0.0, 0);
-    let hs0 = h0.h(si, sj);
-    open[0].push(Entry { key: w1 * hs0, g: 0.0, i: si, j: sj });
+    let hs0 = h0.h(start.0 as u32 + 1, start.1 as u32 + 1);
+    open[0].push(Entry::new(w1 * hs0, 0.0, ps as u32));
     for (k, h) in hs.iter().enumerate() {
-        open[k + 1].push(Entry { key: w1 * h.h(hs0, start.0 * nx + start.1), g: 0.0, i: si, j: sj });
+        open[k + 1].push(Entry::new(w1 * h.h(hs0, start.0 * nx + start.1), 0.0, ps as u32));
     }
     let pgoal = t.pid(goal.0 as u32, goal.1 as u32);
     let mut g_goal = f64::INFINITY;
     let mut round = 1;
+    // Cells flagged OPEN0, and the anchor size at which its stale entries are dropped
+    // in one linear pass (cells expanded by inadmissible queues leave them behind).
+    let mut live0: usize = 1;
+    let mut compact_at: usize = COMPACT_MIN;
 
     loop {
-        // Live tops: anchor first (empty anchor = nothing left anywhere).
-        let m0 = loop {
-            let Some(e) = open[0].peek() else {
-                return Err(Error::NoPath { expansions: total });
-            };
-            if t.state[t.pid(e.i, e.j)] & OPEN0 != 0 {
-                break e.key;
-            }
-            open[0].pop();
-        };
+        // Live top of OPEN_round.
         let qi = &mut open[round];
         while let Some(e) = qi.peek() {
-            if t.state[t.pid(e.i, e.j)] & (CLOSED | CLOSED_INAD) == 0 {
+            if t.state[e.id() as usize] & (CLOSED | CLOSED_INAD) == 0 {
                 break;
             }
             qi.pop();
         }
         let mi = qi.min_key();
-        let (q, key) = if mi <= w2 * m0 { (round, mi) } else { (0, m0) };
+        // A stale anchor top only lowers OPEN_0's min key, so `mi <= w2·(that key)`
+        // implies `mi <= w2·OPEN_0.minkey`: clean the anchor only when the test fails.
+        let q = if mi <= w2 * open[0].min_key() {
+            round
+        } else {
+            let a = &mut open[0];
+            if a.len() > compact_at.max(2 * live0) {
+                a.compact(|e| t.state[e.id() as usize] & OPEN0 != 0);
+                compact_at = 2 * a.len() + COMPACT_MIN;
+            }
+            while let Some(e) = a.peek() {
+                if t.state[e.id() as usize] & OPEN0 != 0 {
+                    break;
+                }
+                a.pop();
+            }
+            if a.peek().is_none() {
+                // Every cell in an OPEN_i is also in OPEN_0: nothing is left anywhere.
+                return Err(Error::NoPath { expansions: total });
+            }
+            if mi <= w2 * a.min_key() {
+                round
+            } else {
+                0
+            }
+        };
         round = if round == n { 1 } else { round + 1 };
-        if g_goal <= key {
+        if g_goal <= open[q].min_key() {
             return t.path(nx, start, goal, &moves, cost, counts);
         }
         if max > 0 && total >= max {
@@ -158,39 +180,41 @@ fn smha<C: EdgeCost>(
         total += 1;
 
         // ExpandState: out of every list, into the closed set of queue `q`.
-        let p = t.pid(e.i, e.j);
+        let p = e.id() as usize;
+        live0 -= (t.state[p] & OPEN0 != 0) as usize;
         t.state[p] = (t.state[p] & !OPEN0) | if q == 0 { CLOSED } else { CLOSED_INAD };
-        let gu = t.g[p];
-        let mut m = allowed(t.free_bits(p));
+        let gu = t.g(p);
+        let (pi, pj) = t.padded_coords(p);
+        let u = (pi as usize - 1) * nx + (pj as usize - 1);
+        let mut m = allowed(t.neighbour_bits(p, 0).0);
         while m != 0 {
-            let d = m.trailing_zeros();
+            let d = m.trailing_zeros() as usize;
             m &= m - 1;
-            let s = (p as isize + moves.off[d as usize]) as usize;
-            let vi = (e.i as i32 + DI[d as usize]) as u32;
-            let vj = (e.j as i32 + DJ[d as usize]) as u32;
-            let v = vi as usize * nx + vj as usize;
-            let ng = gu + cost.cost(moves.step[d as usize], v);
+            let s = (p as isize + moves.off[d]) as usize;
+            let v = (u as isize + moves.grid_off[d]) as usize;
+            let ng = gu + cost.cost(moves.step[d], v);
             let ss = t.state[s];
-            if ss & SEEN != 0 && ng >= t.g[s] {
+            if !t.improves(s, ss, ng) {
                 continue;
             }
             if s == pgoal {
                 g_goal = ng;
             }
             if ss & CLOSED != 0 {
-                t.reach(s, ss, ng, d); // better g and parent, but never reopened
+                t.reach(s, ss, ng, d as u32); // better g and parent, but never reopened
                 continue;
             }
-            t.reach(s, ss | OPEN0, ng, d);
-            let hv = h0.h(vi, vj);
+            live0 += (ss & OPEN0 == 0) as usize;
+            t.reach(s, ss | OPEN0, ng, d as u32);
+            let hv = h0.h((pi as i32 + DI[d]) as u32, (pj as i32 + DJ[d]) as u32);
             let k0 = ng + w1 * hv;
-            open[0].push(Entry { key: k0, g: ng, i: vi, j: vj });
+            open[0].push(Entry::new(k0, ng, s as u32));
             if ss & CLOSED_INAD == 0 {
                 let lim = w2 * k0;
                 for (k, h) in hs.iter().enumerate() {
                     let ki = ng + w1 * h.h(hv, v);
                     if ki <= lim {
-                        open[k + 1].push(Entry { key: ki, g: ng, i: vi, j: vj });
+                        open[k + 1].push(Entry::new(ki, ng, s as u32));
                     }
                 }
             }

@@ -47,24 +47,29 @@ pub(crate) fn allowed(free: u8) -> u8 {
     o | (free & (sides << 4))
 }
 
-/// Precomputed neighbour offsets for a flat row-major array `width` columns wide.
+/// Precomputed neighbour offsets in two flat row-major layouts (the padded search table
+/// and the caller's grid-sized arrays) and step lengths.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Moves {
-    /// Flat index offset of each direction.
+    /// Flat index offset of each direction in rows `width` cells long (the table).
     pub off: [isize; 8],
+    /// Flat index offset of each direction in rows `nx` cells long (field, heuristics).
+    pub grid_off: [isize; 8],
     /// Step length of each direction, metres.
     pub step: [f64; 8],
 }
 
 impl Moves {
-    /// Offsets for rows `width` cells long and cells of side `r` metres.
-    pub fn new(width: usize, r: f64) -> Self {
-        let w = width as isize;
-        let mut off = [0isize; 8];
-        for (d, o) in off.iter_mut().enumerate() {
-            *o = DI[d] as isize * w + DJ[d] as isize;
-        }
-        Moves { off, step: step_lengths(r) }
+    /// Offsets for table rows `width` long, grid rows `nx` long, cells of side `r` metres.
+    pub fn new(width: usize, nx: usize, r: f64) -> Self {
+        let offsets = |w: usize| {
+            let mut off = [0isize; 8];
+            for (d, o) in off.iter_mut().enumerate() {
+                *o = DI[d] as isize * w as isize + DJ[d] as isize;
+            }
+            off
+        };
+        Moves { off: offsets(width), grid_off: offsets(nx), step: step_lengths(r) }
     }
 }
 
@@ -115,7 +120,8 @@ mod tests {
         let s = step_lengths(0.5);
         assert_eq!(s[0], 0.5);
         assert!((s[5] - 0.5 * 2f64.sqrt()).abs() < 1e-15);
-        let m = Moves::new(10, 1.0);
+        let m = Moves::new(10, 8, 1.0);
         assert_eq!(m.off, [1, 10, -1, -10, 11, 9, -11, -9]);
+        assert_eq!(m.grid_off, [1, 8, -1, -8, 9, 7, -9, -7]);
     }
 }

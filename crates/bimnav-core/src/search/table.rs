@@ -2,12 +2,13 @@
 //!
 //! The table is padded by one blocked cell on every side, so a neighbour lookup never
 //! leaves the array and needs no bounds test on the grid's edge. Padded cell `[i, j]`
-//! (grid row `i`, column `j`) sits at flat index `(i + 1)·(nx + 2) + (j + 1)`.
+//! (grid row `i`, column `j`) sits at flat index `(i + 1)·(nx + 2) + (j + 1)`, which is
+//! the cell id the open lists carry (a `u32`).
 //!
 //! Per cell, one byte of flags (with the parent direction in its top three bits) and
-//! one `f64` cost-from-start `g`. The `g` array is zero-initialised, which the allocator
-//! serves with untouched zero pages: a search that explores a small part of a huge grid
-//! pays only for the pages it touches.
+//! one `f64` cost-from-start `g`, valid once the `SEEN` flag is set. The `g` array is
+//! zero-initialised, which the allocator serves with untouched zero pages: a search that
+//! explores a small part of a huge grid pays only for the pages it touches.
 
 use super::cost::EdgeCost;
 use super::moves::{Moves, DI, DJ};
@@ -46,7 +47,7 @@ pub(crate) struct SearchTable {
     /// Flag byte of each padded cell.
     pub state: Vec<u8>,
     /// Cost from the start of each padded cell (valid when `SEEN`).
-    pub g: Vec<f64>,
+    g: Vec<f64>,
 }
 
 impl SearchTable {
@@ -57,6 +58,10 @@ impl SearchTable {
         let (ny, nx) = (grid.ny, grid.nx);
         let width = nx + 2;
         let cells = width * (ny + 2);
+        if cells > u32::MAX as usize {
+            let bytes = cells as u128 * TABLE_BYTES_PER_CELL;
+            return Err(Error::GridTooLarge { ny, nx, bytes, limit: u32::MAX as u128 * TABLE_BYTES_PER_CELL });
+        }
         let mut state = vec![BLOCKED; cells];
         for (i, row) in blocked.chunks_exact(nx).enumerate() {
             let at = (i + 1) * width + 1;
@@ -67,23 +72,55 @@ impl SearchTable {
         Ok(SearchTable { width, state, g: vec![0.0; cells] })
     }
 
-    /// Padded flat index of grid cell `(i, j)`.
+    /// Padded flat index (the cell id) of grid cell `(i, j)`.
     #[inline(always)]
     pub fn pid(&self, i: u32, j: u32) -> usize {
         (i as usize + 1) * self.width + j as usize + 1
     }
 
-    /// Bit `d` set when the neighbour of padded cell `p` in direction `d` is free.
+    /// Padded `(row, col)` of padded flat index `p`; the grid cell is one less in each.
     #[inline(always)]
+    pub fn padded_coords(&self, p: usize) -> (u32, u32) {
+        let (p, w) = (p as u32, self.width as u32);
+        (p / w, p % w)
+    }
+
+    /// Bit `d` set when the neighbour of padded cell `p` in direction `d` is free.
+    #[cfg(test)]
     pub fn free_bits(&self, p: usize) -> u8 {
+        self.neighbour_bits(p, 0).0
+    }
+
+    /// Two masks over the 8 directions from padded cell `p`: neighbours that are free
+    /// (not blocked), and neighbours with any of the `flags` bits set. No branches.
+    #[inline(always)]
+    pub fn neighbour_bits(&self, p: usize, flags: u8) -> (u8, u8) {
         let w = self.width;
         let s = &self.state[p - w - 1..p + w + 2];
         let c = w + 1; // `p` inside the window
-        let f = |k: usize| !s[k] & BLOCKED;
-        f(c + 1) | f(c + w) << 1 | f(c - 1) << 2 | f(c - w) << 3 | f(c + w + 1) << 4 | f(c + w - 1) << 5 | f(c - w - 1) << 6 | f(c - w + 1) << 7
+        let b = [s[c + 1], s[c + w], s[c - 1], s[c - w], s[c + w + 1], s[c + w - 1], s[c - w - 1], s[c - w + 1]];
+        let (mut free, mut hit) = (0u8, 0u8);
+        for (d, &x) in b.iter().enumerate() {
+            free |= (!x & BLOCKED) << d;
+            hit |= ((x & flags != 0) as u8) << d;
+        }
+        (free, hit)
     }
 
-    /// Record that padded cell `q` was reached with cost `g` by the move `d`.
+    /// Cost from the start of padded cell `p` (meaningful once reached).
+    #[inline(always)]
+    pub fn g(&self, p: usize) -> f64 {
+        self.g[p]
+    }
+
+    /// True when cost `g` is lower than that of padded cell `q` with flags `sq`, or `q`
+    /// was never reached.
+    #[inline(always)]
+    pub fn improves(&self, q: usize, sq: u8, g: f64) -> bool {
+        sq & SEEN == 0 || g < self.g[q]
+    }
+
+    /// Record that padded cell `q` was reached with cost `g` (>= 0) by the move `d`.
     #[inline(always)]
     pub fn reach(&mut self, q: usize, flags: u8, g: f64, d: u32) {
         self.g[q] = g;
@@ -146,12 +183,14 @@ mod tests {
     #[test]
     fn padding_and_free_bits() {
         let g = Grid::new([0.0, 0.0], 1.0, 2, 3).unwrap_or_else(|e| panic!("{e}"));
+        assert!(matches!(SearchTable::new(&g, &[false; 6], 1 << 30), Err(Error::GridTooLarge { .. })));
         // row 0: free blocked free ; row 1: free free free
         let b = [false, true, false, false, false, false];
         let t = SearchTable::new(&g, &b, 1).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(t.width, 5);
         assert_eq!(t.state.len(), 20);
         assert_eq!(t.state[t.pid(0, 1)], BLOCKED);
+        assert_eq!(t.padded_coords(t.pid(1, 2)), (2, 3));
         // from (0,0): E blocked, N free, W/S padding, NE free, others padding
         assert_eq!(t.free_bits(t.pid(0, 0)), 0b0001_0010);
         // from (1,1): E, W, S(0,1 blocked) -> E,W free; S blocked; SW (0,0) free, SE (0,2) free
@@ -166,9 +205,12 @@ mod tests {
         t.reach(p, 0, 0.0, 0);
         let q = t.pid(1, 1);
         t.reach(q, 0, 2f64.sqrt(), 4); // NE from (0,0)
+        assert!(!t.improves(q, t.state[q], 5.0));
         let q2 = t.pid(1, 2);
         t.reach(q2, 0, 2f64.sqrt() + 1.0, 0); // E from (1,1)
-        let m = Moves::new(t.width, 1.0);
+        let sq = t.state[q];
+        assert!(!t.improves(q, sq, 2.0) && t.improves(q, sq, 1.0) && t.g(q) == 2f64.sqrt());
+        let m = Moves::new(t.width, 3, 1.0);
         let r = t.path(3, (0, 0), (1, 2), &m, Uniform, vec![3]).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(r.cells, vec![(0, 0), (1, 1), (1, 2)]);
         assert!((r.cost - (1.0 + 2f64.sqrt())).abs() < 1e-12);
