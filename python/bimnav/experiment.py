@@ -16,7 +16,8 @@ overlay of all three paths.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field as dc_field
 from pathlib import Path
 from typing import Any
 
@@ -37,7 +38,7 @@ class Scenario:
     prompt: str | None
     plan: Any
     field: np.ndarray
-    evidence: dict[str, float] = field(default_factory=dict)
+    evidence: dict[str, float] = dc_field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         p = self.plan
@@ -52,7 +53,7 @@ class ExperimentResult:
 
     navigator: Any
     scenarios: list[Scenario]
-    figures: list[Path] = field(default_factory=list)
+    figures: list[Path] = dc_field(default_factory=list)
 
     def scenario(self, name: str) -> Scenario:
         return next(s for s in self.scenarios if s.name == name)

@@ -31,64 +31,18 @@ from typing import Any
 import numpy as np
 
 from . import grid as _grid
-from ._dynamic import DynamicLayer, as_rings
+from ._dynamic import DynamicLayer
 from ._errors import InvalidParamsError
+from ._params import NavParams
 from ._plan import Plan, PromptRecord
+from ._observed import ObservedObjects
 from ._prior_cache import PriorCache
 from .bim.cache import file_hash
-from ._scene import Scene, group_name, load_scene
+from ._scene import Scene, load_scene
 
 PLANNERS = ("astar", "mha", "risk")
+__all__ = ["Navigator", "NavParams", "Plan", "PromptRecord", "PLANNERS"]
 DIRECT = "<direct evidence>"  # the prompt text recorded for evidence given without a prompt
-
-
-@dataclass(frozen=True)
-class NavParams:
-    """How coefficients become a field and the field becomes a path. Chosen once, from
-    first principles and the paper (docs/navigator.md, "Defaults"), never per prompt.
-
-    - ``mode``: ``"k_rep"`` (default) uses the coefficient p as the paper's k_rep (gain =
-      ``base_gain``·p, reach ``d_max``); ``"d_max"`` uses it as D_max (gain =
-      ``base_gain``, reach p·``d_max``).
-    - ``base_gain`` = 1: the field equals the paper's EPF (dimensionless; G = p at an
-      object's surface).
-    - ``d_max`` = 2 m: the paper's cut-off, where ``exp(-D/λ)`` has fallen to e^-4 ≈ 2%
-      (an "extremely small value", as the paper asks of it).
-    - ``decay`` λ = 0.5 m: the length over which a danger fades, the scale of BIM-vs-site
-      placement and localisation error that the paper's EPF is meant to absorb (λ = 1 m
-      would make the paper's 2 m cut-off remove 13.5% of the peak).
-    - ``gamma`` γ = 0.5: edge cost ``s·(1 + γ·G)``; a metre at the surface of a certainly
-      dangerous object costs 1.5 m, and a route can grow at most by the factor
-      ``1 + γ·Ḡ`` (Ḡ the mean field along its shortest version).
-    - ``kappa`` κ: SMHA*'s inadmissible heuristic ``h0 + κ·G`` in metres; ``None`` = γ·λ,
-      the extra cost of leaving a field of value G that decays over λ.
-    - ``w1`` = 1.1, ``w2`` = 1: the field-aware queue never runs ahead of the anchor, and
-      the cost stays within 10% (``w1·w2``) of the optimum, for a 10-30x smaller search
-      on large maps than the exact ``risk`` planner.
-    - ``cost``: ``"multiplicative"`` (resolution-independent) or ``"additive"``.
-    """
-
-    mode: str = "k_rep"
-    base_gain: float = 1.0
-    d_max: float = 2.0
-    decay: float = 0.5
-    gamma: float = 0.5
-    kappa: float | None = None
-    w1: float = 1.1
-    w2: float = 1.0
-    cost: str = "multiplicative"
-
-    def __post_init__(self) -> None:
-        if self.mode not in ("k_rep", "d_max"):
-            raise InvalidParamsError(f"mode must be 'k_rep' or 'd_max', got {self.mode!r}")
-        for name in ("base_gain", "d_max", "decay", "gamma"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v >= 0) or (name in ("d_max", "decay") and v <= 0):
-                raise InvalidParamsError(f"{name} must be a finite number {'>' if name in ('d_max', 'decay') else '>='} 0, got {v}")
-
-    @property
-    def heuristic_weight(self) -> float:
-        return self.gamma * self.decay if self.kappa is None else self.kappa
 
 
 @dataclass(frozen=True)
@@ -103,7 +57,7 @@ class _Snapshot:
     prompts: tuple[PromptRecord, ...]
 
 
-class Navigator:
+class Navigator(ObservedObjects):
     """Plan safe paths in one storey of a building model, steered by prompts.
 
     ``model``: a file path (anything :func:`bimnav.load` reads), a loaded building, or a
@@ -123,7 +77,6 @@ class Navigator:
                  cache_dir: str | os.PathLike[str] | bool | None = None,
                  load_options: dict[str, Any] | None = None, **overrides: Any) -> None:
         from . import language
-        from .fusion import Belief
 
         self.params = replace(params or NavParams(), **overrides)
         if not (np.isfinite(robot_radius) and robot_radius >= 0):
@@ -195,16 +148,11 @@ class Navigator:
         with self._lock:
             return tuple(self._prompts)
 
-    def _coefficient(self, family: str, room: str | None) -> float:
-        coef = getattr(self.belief, "coefficient", None)
-        if coef is not None:
-            return float(coef(family, room))
-        return float(self.belief.posterior[family])
-
     def _room_coefficients(self) -> dict[tuple[str, str | None], float]:
+        """The coefficient of every (family, room) pair present, and of every family."""
         keys = dict.fromkeys(self._groups)
         keys.update(dict.fromkeys((f, None) for f in self.priors))
-        return {k: self._coefficient(*k) for k in keys}
+        return {k: float(self.belief.coefficient(*k)) for k in keys}
 
     def _weights(self, coef: float) -> tuple[float, float]:
         """(gain, d_max) of an object whose (family, room) coefficient is ``coef``."""
@@ -332,77 +280,6 @@ class Navigator:
             self._prompts.clear()
             self._bump(reweight=True)
 
-    # ------------------------------------------------------- dynamic obstacles
-    def observe(self, family: str, footprint: Any, id: str | None = None, room: str | None = None) -> str:
-        """Add an object seen by perception (not in the BIM). Its distances are computed
-        once, within its reach, and its field and occupancy are added on those cells only.
-        An unseen ``family`` gets its prior from the backend now, and the prompts told so
-        far are applied to it. ``room`` defaults to the room containing the footprint's
-        centroid. ``footprint`` is an (N, 2) ring or a list of rings, world metres.
-        Returns the object's id."""
-        rings = as_rings(footprint)
-        with self._lock:
-            key = str(id) if id is not None else self._new_id()
-            if key in self._dynamic.objects:
-                raise InvalidParamsError(f"an observed object with id {key!r} exists; use move() or forget()")
-            if family not in self.priors:
-                self._add_family(family)
-            self._insert(key, family, room if room is not None else self.scene.room_of(rings), rings)
-            self._bump()
-            return key
-
-    def move(self, id: str, footprint: Any) -> None:
-        """Replace an observed object's footprint (world metres); its family stays, and its
-        room follows the footprint unless it was given explicitly."""
-        rings = as_rings(footprint)
-        with self._lock:
-            old = self._get(id)
-            auto = old.room == self.scene.room_of(list(old.rings))
-            self._delete(id)
-            self._insert(id, old.family, self.scene.room_of(rings) if auto else old.room, rings)
-            self._bump()
-
-    def forget(self, id: str) -> None:
-        """Remove an observed object: its field and occupancy go, on its cells only."""
-        with self._lock:
-            self._get(id)
-            self._delete(id)
-            self._bump()
-
-    @property
-    def observed(self) -> dict[str, str]:
-        """``{id: family}`` of the observed objects."""
-        with self._lock:
-            return {k: o.family for k, o in self._dynamic.objects.items()}
-
-    def _new_id(self) -> str:
-        while True:
-            key = f"obs{next(self._ids)}"
-            if key not in self._dynamic.objects:
-                return key
-
-    def _get(self, id: str) -> Any:
-        try:
-            return self._dynamic.objects[id]
-        except KeyError:
-            raise InvalidParamsError(f"no observed object with id {id!r}; observed: {sorted(self._dynamic.objects)}") from None
-
-    def _insert(self, key: str, family: str, room: str | None, rings: list[np.ndarray]) -> None:
-        pair = (family, room)
-        new_group = pair not in self._groups
-        group = self._groups.setdefault(pair, group_name(family, room))
-        obj = self._dynamic.add(key, family, room, group, rings, self._model)
-        if new_group:
-            self._stale = True  # a new (family, room) pair: its coefficient is not cached yet
-        self._apply(obj, +1.0)
-        self._reblock(obj)
-
-    def _delete(self, key: str) -> None:
-        obj = self._dynamic.objects[key]
-        self._apply(obj, -1.0)  # before the model forgets its distances
-        self._dynamic.remove(key, self._model)
-        self._reblock(obj)
-
     def _add_family(self, family: str) -> None:
         """A family first seen at run time: its prior from the backend, then what the
         prompts told so far say about it (asked again, for this family only)."""
@@ -461,8 +338,9 @@ class Navigator:
         cells = np.asarray(path.cells)
         fps = s.native_footprints
         mdo = float(_grid.clearance(points, fps)) if s.footprints else float("inf")
-        key = (tuple(map(float, start)), tuple(map(float, goal)))
-        plan = Plan(points, cells, key[0], key[1], planner, float(path.length), mdo, float(path.cost),
+        s0, g0 = (float(start[0]), float(start[1])), (float(goal[0]), float(goal[1]))
+        key = (s0, g0)
+        plan = Plan(points, cells, s0, g0, planner, float(path.length), mdo, float(path.cost),
                     float(_grid.field_integral(self.grid, s.field, cells)),
                     tuple(int(e) for e in path.expansions), dict(s.coefficients), dict(s.room_coefficients),
                     dict(self.priors), s.prompts, asdict(self.params), seconds, obstacles=fps)

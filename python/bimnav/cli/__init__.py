@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import Sequence
+from typing import Any, Sequence
 
 from ._common import (
     EXIT_CODES_HELP,
@@ -26,6 +26,25 @@ from ._common import (
 )
 
 PLANNER_HELP = "astar (baseline shortest path), mha (SMHA* on the field, default), risk (A* optimal for the field cost)"
+
+
+def _command(sub: Any, name: str, summary: str, description: str) -> argparse.ArgumentParser:
+    """A subcommand whose --help ends with the exit codes."""
+    return sub.add_parser(name, help=summary, description=description, epilog=EXIT_CODES_HELP,
+                          formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
+def _add_endpoints(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--start", type=point, required=True, metavar="X,Y", help="start, world metres")
+    p.add_argument("--goal", type=point, required=True, metavar="X,Y", help="goal, world metres")
+    p.add_argument("--snap", type=float, metavar="M", help="move a blocked start/goal to a free cell within M metres")
+
+
+def _add_paper_prompts(p: argparse.ArgumentParser) -> None:
+    from ..experiment import DANGEROUS_PROMPT, SAFE_PROMPT
+
+    p.add_argument("--safe-prompt", default=SAFE_PROMPT, metavar="TEXT", help=f"default: {SAFE_PROMPT!r}")
+    p.add_argument("--dangerous-prompt", default=DANGEROUS_PROMPT, metavar="TEXT", help=f"default: {DANGEROUS_PROMPT!r}")
 
 
 def _version() -> str:
@@ -46,10 +65,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"bimnav {_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
-    p = sub.add_parser("demo", formatter_class=fmt, help="the paper's three-scenario experiment on the bundled sample",
-                       description="Run the paper's experiment (baseline A*, safe prompt, dangerous prompt) on the "
-                                   "bundled sample building with the offline embedded backend; print Tables 1-3 "
-                                   "and write Figures 3-6.", epilog=EXIT_CODES_HELP)
+    p = _command(sub, "demo", "the paper's three-scenario experiment on the bundled sample",
+                 "Run the paper's experiment (baseline A*, safe prompt, dangerous prompt) on the "
+                 "bundled sample building with the offline embedded backend; print Tables 1-3 "
+                 "and write Figures 3-6.")
     p.add_argument("--out", default="bimnav-demo", help="folder for the figures (default ./bimnav-demo)")
     p.add_argument("--force", action="store_true", help="write into --out even if it holds other files")
     p.add_argument("--backend", default="embedded", help="language backend (default embedded: offline, no key)")
@@ -58,61 +77,51 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-cache", action="store_true", help="do not read or write the prior cache")
     add_output_options(p)
 
-    p = sub.add_parser("plan", formatter_class=fmt, help="plan one path, optionally after prompts",
-                       description="Plan a path from --start to --goal in one storey, after fusing the prompts.",
-                       epilog=EXIT_CODES_HELP)
+    p = _command(sub, "plan", "plan one path, optionally after prompts",
+                 "Plan a path from --start to --goal in one storey, after fusing the prompts.")
     add_model_options(p)
-    p.add_argument("--start", type=point, required=True, metavar="X,Y", help="start, world metres")
-    p.add_argument("--goal", type=point, required=True, metavar="X,Y", help="goal, world metres")
+    _add_endpoints(p)
     p.add_argument("--planner", choices=("astar", "mha", "risk"), default="mha", help=PLANNER_HELP)
-    p.add_argument("--snap", type=float, metavar="M", help="move a blocked start/goal to a free cell within M metres")
     add_prompt_options(p)
     p.add_argument("--plot", metavar="OUT.png", help="write a figure of the path over the field")
     p.add_argument("--export-nav2", metavar="DIR", help="write map.yaml/.pgm, costmap.yaml/.pgm, path.json/.csv")
     add_output_options(p)
 
-    p = sub.add_parser("families", formatter_class=fmt, help="the families of a storey with counts and priors",
-                       description="List the storey's families with object counts, the backend's priors and, "
-                                   "after prompts, the current coefficients.", epilog=EXIT_CODES_HELP)
+    p = _command(sub, "families", "the families of a storey with counts and priors",
+                 "List the storey's families with object counts, the backend's priors and, "
+                 "after prompts, the current coefficients.")
     add_model_options(p)
     add_prompt_options(p)
     add_output_options(p)
 
-    p = sub.add_parser("field", formatter_class=fmt, help="write the potential field (.npy + .json, or .png)",
-                       description="Compute the potential field after the prompts and write it as .npy (with a "
-                                   ".json sidecar: origin, resolution, frame) or as a .png heatmap.",
-                       epilog=EXIT_CODES_HELP)
+    p = _command(sub, "field", "write the potential field (.npy + .json, or .png)",
+                 "Compute the potential field after the prompts and write it as .npy (with a "
+                 ".json sidecar: origin, resolution, frame) or as a .png heatmap.")
     add_model_options(p)
     p.add_argument("--out", required=True, metavar="FIELD.npy|FIELD.png", help="output file")
     add_prompt_options(p)
     add_output_options(p)
 
-    p = sub.add_parser("experiment", formatter_class=fmt, help="the paper's evaluation on any model",
-                       description="Baseline A*, a safe prompt and a dangerous prompt, each alone on the priors: "
-                                   "Table 1 (length, MDO), Tables 2-3 (coefficients), Figures 3-6 with --out.",
-                       epilog=EXIT_CODES_HELP)
+    p = _command(sub, "experiment", "the paper's evaluation on any model",
+                 "Baseline A*, a safe prompt and a dangerous prompt, each alone on the priors: "
+                 "Table 1 (length, MDO), Tables 2-3 (coefficients), Figures 3-6 with --out.")
     add_model_options(p)
-    p.add_argument("--start", type=point, required=True, metavar="X,Y", help="start, world metres")
-    p.add_argument("--goal", type=point, required=True, metavar="X,Y", help="goal, world metres")
-    p.add_argument("--safe-prompt", default="The environment is incredibly safe", metavar="TEXT")
-    p.add_argument("--dangerous-prompt", default="The environment is incredibly dangerous", metavar="TEXT")
+    _add_endpoints(p)
+    _add_paper_prompts(p)
     p.add_argument("--prompt-authority", type=int, metavar="N",
                    help="authority of the prompts' source (default: enough to relax coefficients)")
     p.add_argument("--planner", choices=("mha", "risk"), default="mha", help="planner for the prompted scenarios")
-    p.add_argument("--snap", type=float, metavar="M", help="move a blocked start/goal to a free cell within M metres")
     p.add_argument("--out", metavar="DIR", help="folder for the figures")
     add_output_options(p)
 
-    p = sub.add_parser("reliability", formatter_class=fmt, help="repeat prior and evidence queries (Table 5)",
-                       description="Ask the backend N times for the priors and for the evidence of a safe and a "
-                                   "dangerous prompt; print mean +- std per family (the paper's Table 5).",
-                       epilog=EXIT_CODES_HELP)
+    p = _command(sub, "reliability", "repeat prior and evidence queries (Table 5)",
+                 "Ask the backend N times for the priors and for the evidence of a safe and a "
+                 "dangerous prompt; print mean +- std per family (the paper's Table 5).")
     p.add_argument("model", metavar="MODEL", help="building model")
     p.add_argument("--storey", help="storey name or index")
     p.add_argument("--backend", default="embedded", help="language backend (embedded, openai:MODEL, ollama:MODEL)")
     p.add_argument("--n", type=int, default=100, help="repetitions (default 100)")
-    p.add_argument("--safe-prompt", default="The environment is incredibly safe", metavar="TEXT")
-    p.add_argument("--dangerous-prompt", default="The environment is incredibly dangerous", metavar="TEXT")
+    _add_paper_prompts(p)
     p.add_argument("--slicing", choices=("plane", "band"), default="plane")
     p.add_argument("--height", type=float, default=0.3)
     add_output_options(p)
