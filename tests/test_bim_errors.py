@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import builtins
 import json
+import re
 
 import pytest
 
@@ -69,7 +70,7 @@ def test_element_whose_geometry_fails_is_skipped_and_counted(tmp_path):
     import ifcopenshell
 
     bad_id = ifcopenshell.open(str(path)).by_type("IfcWall")[1].GlobalId
-    with pytest.warns(BimWarning, match=rf"skipped 1 element\(s\) whose geometry failed: {bad_id}"):
+    with pytest.warns(BimWarning, match=r"skipped 1 element\(s\) whose geometry failed: " + re.escape(bad_id)):
         b = bimnav.load(path, cache=False)
     assert len(b.objects) == 1
     assert [(s.id, s.ifc_class) for s in b.skipped] == [(bad_id, "IfcWall")]

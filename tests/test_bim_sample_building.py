@@ -194,3 +194,19 @@ def test_storey_option_limits_the_load():
     assert [s.name for s in b.storeys] == ["Level 1"]
     with pytest.raises(bimnav.InvalidParamsError, match=r"no storey 'Level 9'.*Level 1"):
         bimnav.load(sample_path(), cache=False, storey="Level 9")
+
+
+def test_progress_bar_on_request_and_for_big_models_on_a_terminal(capsys, monkeypatch):
+    import sys
+
+    from bimnav.bim.progress import PROGRESS_MIN_ELEMENTS, progress_bar
+
+    bimnav.load(sample_path(), cache=False, progress=True)
+    assert "triangulating" in capsys.readouterr().err
+    bimnav.load(sample_path(), cache=False)  # 13 elements, not a terminal: no bar
+    assert "triangulating" not in capsys.readouterr().err
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    cases = [(PROGRESS_MIN_ELEMENTS + 1, None, True), (PROGRESS_MIN_ELEMENTS, None, False), (10, True, True), (10_000, False, False)]
+    for total, progress, shown in cases:
+        with progress_bar(total, progress, "x") as bar:
+            assert bar.disable is not shown

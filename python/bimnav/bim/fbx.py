@@ -18,6 +18,7 @@ Autodesk FBX SDK is proprietary, and Blender's importer needs Blender. Install w
 from __future__ import annotations
 
 import ctypes
+from typing import Any
 
 import numpy as np
 
@@ -60,7 +61,7 @@ def _metadata(scene) -> dict:
     if not ptr:
         return out
     md = ptr.contents
-    kinds = {1: ctypes.c_int32, 3: ctypes.c_float, 4: ctypes.c_double}
+    kinds: dict[int, Any] = {1: ctypes.c_int32, 3: ctypes.c_float, 4: ctypes.c_double}
     for i in range(md.mNumProperties):
         entry = md.mValues[i]
         kind = kinds.get(entry.mType)

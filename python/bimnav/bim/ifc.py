@@ -28,6 +28,7 @@ import multiprocessing
 import os
 import re
 from collections import defaultdict
+from typing import Any
 
 import numpy as np
 
@@ -62,7 +63,7 @@ def _open(path: str):
     return f
 
 
-def _walk_up(el) -> tuple[object | None, object | None]:
+def _walk_up(el: Any) -> tuple[Any, Any]:
     """``(storey, space)``: the first IfcBuildingStorey and IfcSpace above ``el``."""
     import ifcopenshell.util.element as E
 
@@ -97,7 +98,7 @@ def _storey_heights(f, scale: float) -> dict[int, tuple[float, float]]:
 
 
 def _kind(el, doors: str) -> str:
-    """"space", "floor" (slabs and coverings), "door", "object" or "skip"."""
+    """"space", "floor" (slabs and coverings), "object" or "skip"."""
     if el.is_a("IfcSpace"):
         return "space"
     if not el.is_a("IfcElement"):
@@ -133,7 +134,7 @@ def _triangulate(path: str, f, products: list, progress: bool | None) -> tuple[d
     ifcopenshell.get_log()  # clear the log so that it holds only this run's messages
     try:
         it = ifcopenshell.geom.iterator(settings, f, multiprocessing.cpu_count(), include=products)
-        ok = it.initialize()
+        ok: Any = it.initialize()
     except Exception as exc:  # noqa: BLE001
         raise load_error(path, f"ifcopenshell could not start triangulating ({exc})") from None
     bar = progress_bar(len(products), progress, f"{os.path.basename(path)}: triangulating")
@@ -155,9 +156,7 @@ def _reason(el, log: str) -> str:
     return "ifcopenshell produced no geometry for it"
 
 
-def _floor_from_slabs(
-    path: str, storey_name: str, slabs: list[tuple], default: float
-) -> float:
+def _floor_from_slabs(path: str, storey_name: str, slabs: list[tuple], default: float) -> float:
     """Top z of the storey's largest floor slab (by plan bounding-box area), else ``default``."""
     if not slabs:
         warn(path, f"storey {storey_name!r} has no floor slab; slicing from its elevation instead")
@@ -214,7 +213,7 @@ def read_ifc(path: str, opts: LoadOptions, progress: bool | None = None) -> Buil
         sid = storey.id() if storey is not None else _storey_by_z(floors, meshes[el.id()][0])
         if wanted is not None and sid != wanted.id():
             continue
-        groups[sid]["object" if kind == "door" else kind].append((el, space, *meshes[el.id()]))
+        groups[sid][kind].append((el, space, *meshes[el.id()]))
 
     out: list[Storey] = []
     targets = [s for s in storeys if wanted is None or s.id() == wanted.id()] or [None]

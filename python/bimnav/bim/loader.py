@@ -92,7 +92,7 @@ def load(
     :raises InvalidParamsError: an option outside its allowed values.
     """
     opts = LoadOptions(
-        slicing=SliceParams(method=slicing, height=height, band=tuple(band), floor=floor),
+        slicing=SliceParams(method=slicing, height=height, band=band, floor=floor),
         doors=doors,
         up=up,
         units=units,
@@ -150,5 +150,5 @@ def _guard(source: str, read):
         raise load_error(source, "ran out of memory while reading the model") from None
     except Exception as exc:  # noqa: BLE001 - never a deep dependency traceback
         err = BimLoadError(f"{os.path.basename(source)}: could not read the model ({type(exc).__name__}: {exc})")
-        err.cause = exc  # type: ignore[attr-defined] - kept for debugging
+        setattr(err, "cause", exc)  # the original, for debugging
         raise err from None

@@ -12,6 +12,7 @@ Units, up axis and floor follow the rules in :mod:`bimnav.bim.nodes`.
 from __future__ import annotations
 
 import os
+from typing import Any
 
 import numpy as np
 
@@ -30,7 +31,7 @@ def _scene(path: str):
     import trimesh
 
     suffix = os.path.splitext(path)[1].lower()
-    kwargs = {"split_objects": True, "split_groups": True, "group_material": False} if suffix == ".obj" else {}
+    kwargs: dict[str, Any] = {"split_objects": True, "split_groups": True, "group_material": False} if suffix == ".obj" else {}
     try:
         return trimesh.load_scene(path, **kwargs)
     except Exception as exc:  # noqa: BLE001 - trimesh raises many kinds of errors

@@ -121,6 +121,17 @@ def _list(d: dict, key: str, where: str) -> list:
     return v
 
 
+def _entries(raw: dict, key: str, where: str, what: str, scale: float, label: str, strict: bool, stats: list[int]):
+    """``(index, json path, item, rings)`` for each room or object, footprint checked."""
+    for k, item in enumerate(_list(raw, key, where)):
+        w = f"{where}.{key}[{k}]"
+        if not isinstance(item, dict):
+            raise _Bad(w, f"{what} must be an object")
+        rings, repaired = _footprint(item.get("footprint"), f"{w}.footprint", scale, label, strict)
+        stats[0] += repaired
+        yield k, w, item, rings
+
+
 def _storey(raw: Any, where: str, scale: float, label: str, strict: bool, stats: list[int]) -> Storey:
     if not isinstance(raw, dict):
         raise _Bad(where, "a storey must be an object")
@@ -128,20 +139,10 @@ def _storey(raw: Any, where: str, scale: float, label: str, strict: bool, stats:
     elevation = (_number(raw, "elevation", where, 0.0) or 0.0) * scale
     floor = _number(raw, "floor", where, None)
     storey = Storey(name=name, elevation=elevation, floor=elevation if floor is None else floor * scale, id=_text(raw, "id", where, name))
-    for k, r in enumerate(_list(raw, "rooms", where)):
-        w = f"{where}.rooms[{k}]"
-        if not isinstance(r, dict):
-            raise _Bad(w, "a room must be an object")
-        rings, rep = _footprint(r.get("footprint"), f"{w}.footprint", scale, label, strict)
-        stats[0] += rep
+    for _, w, r, rings in _entries(raw, "rooms", where, "a room", scale, label, strict, stats):
         rname = _text(r, "name", w, required=True)
         storey.rooms.append(Room(rname, _text(r, "long_name", w, ""), rings, _text(r, "id", w, rname)))
-    for k, o in enumerate(_list(raw, "objects", where)):
-        w = f"{where}.objects[{k}]"
-        if not isinstance(o, dict):
-            raise _Bad(w, "an object must be an object")
-        rings, rep = _footprint(o.get("footprint"), f"{w}.footprint", scale, label, strict)
-        stats[0] += rep
+    for k, w, o, rings in _entries(raw, "objects", where, "an object", scale, label, strict, stats):
         z = o.get("z_range")
         if z is not None and not (isinstance(z, list) and len(z) == 2 and all(isinstance(v, (int, float)) for v in z)):
             raise _Bad(f"{w}.z_range", "must be [zmin, zmax]")
