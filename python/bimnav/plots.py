@@ -29,7 +29,8 @@ def new_figure(grid: Any, panels: int = 1, width: float = 7.0, legend: bool = Fa
     x0, x1, y0, y1 = grid.extent
     aspect = (y1 - y0) / max(x1 - x0, 1e-9)
     height = panels * (width * 0.82 * aspect + 0.8) + 0.3 + (1.0 if legend else 0.0)
-    fig = Figure(figsize=(width, min(max(height, 2.5), 22.0)), layout="constrained")
+    height = round(min(max(height, 2.5), 22.0), 2)  # whole pixels at 100 dpi: 2x is exactly double
+    fig = Figure(figsize=(width, height), layout="constrained")
     FigureCanvasAgg(fig)
     axes = [fig.add_subplot(panels, 1, k + 1) for k in range(panels)]
     return fig, axes
