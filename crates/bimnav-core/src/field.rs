@@ -19,7 +19,7 @@ mod bands;
 pub(crate) mod kernel;
 mod model;
 
-pub(crate) use bands::{for_each_row, RowOp};
+pub(crate) use bands::{rasterise, RowOp};
 pub use model::FieldModel;
 
 use crate::error::{Error, Result};
@@ -94,8 +94,7 @@ pub fn potential(grid: &Grid, footprints: &[Footprint], gains: &[f64], d_max: &[
             if gains[k] == 0.0 || c == 0.0 { None } else { prepared[k].window(grid, c) }
         })
         .collect();
-    let mut out = vec![0.0f64; grid.len()];
-    bands::for_each_row(grid, &mut out, &windows, PotentialRows { grid, prepared: &prepared, gains, d_max, decay });
+    let out = bands::rasterise(grid, 0.0f64, &windows, PotentialRows { grid, prepared: &prepared, gains, d_max, decay });
     Ok(out)
 }
 

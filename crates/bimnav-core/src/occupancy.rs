@@ -30,8 +30,7 @@ pub fn occupancy(grid: &Grid, footprints: &[Footprint], robot_radius: f64) -> Re
     grid.check_alloc(1, grid::DEFAULT_MAX_BYTES)?;
     let prepared = prepare_all(footprints)?;
     let windows: Vec<Option<Window>> = prepared.iter().map(|p| p.window(grid, robot_radius)).collect();
-    let mut out = vec![false; grid.len()];
-    crate::field::for_each_row(grid, &mut out, &windows, BlockedRows { grid, prepared: &prepared, robot_radius });
+    let out = crate::field::rasterise(grid, false, &windows, BlockedRows { grid, prepared: &prepared, robot_radius });
     Ok(out)
 }
 

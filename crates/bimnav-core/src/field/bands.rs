@@ -24,22 +24,33 @@ pub(crate) trait RowOp<T>: Sync {
     fn apply(&self, k: usize, i: usize, row: &mut [T], scratch: &mut Scratch);
 }
 
-/// Call `f.apply(object, row, row_slice, scratch)` for every row of every object's window.
-/// `windows[k] = None` skips object `k`. `scratch` is reused within a band.
+/// A new row-major `ny*nx` array, each band filled with `zero` and then given
+/// `f.apply(object, row, row_slice, scratch)` for every row of every object's window that
+/// falls in it. `windows[k] = None` skips object `k`. `scratch` is reused within a band.
+///
+/// Each band initialises its own slice just before using it, so the array is written once,
+/// in parallel and while in cache, instead of being zeroed up front by one thread.
 ///
 /// On x86-64 CPUs with AVX2 the band loop (and everything `f` inlines) is compiled a second
 /// time for AVX2 and chosen at run time. Both versions perform the same IEEE operations (no
 /// fused multiply-add), so the results are identical bit for bit.
-pub(crate) fn for_each_row<T, F>(grid: &Grid, out: &mut [T], windows: &[Option<Window>], f: F)
+pub(crate) fn rasterise<T, F>(grid: &Grid, zero: T, windows: &[Option<Window>], f: F) -> Vec<T>
 where
-    T: Send,
+    T: Copy + Send + Sync,
     F: RowOp<T>,
 {
-    let nx = grid.nx;
+    let (nx, n) = (grid.nx, grid.len());
     let rows = band_rows(grid.ny);
     #[cfg(target_arch = "x86_64")]
     let avx2 = std::arch::is_x86_feature_detected!("avx2");
-    out.par_chunks_mut(rows * nx).enumerate().for_each(|(b, band)| {
+    let mut out: Vec<T> = Vec::with_capacity(n);
+    out.spare_capacity_mut()[..n].par_chunks_mut(rows * nx).enumerate().for_each(|(b, band)| {
+        for v in band.iter_mut() {
+            v.write(zero);
+        }
+        // SAFETY: every element of `band` was initialised just above, and `MaybeUninit<T>`
+        // has the same layout as `T`.
+        let band: &mut [T] = unsafe { std::slice::from_raw_parts_mut(band.as_mut_ptr().cast::<T>(), band.len()) };
         #[cfg(target_arch = "x86_64")]
         if avx2 {
             // SAFETY: the CPU supports AVX2, checked above.
@@ -48,6 +59,10 @@ where
         }
         band_generic(windows, &f, band, b * rows, nx);
     });
+    // SAFETY: the bands above cover `0..n` and initialised every element (a panic in a band
+    // propagates out of `for_each` before this line, leaving `out` empty).
+    unsafe { out.set_len(n) };
+    out
 }
 
 /// [`band_generic`] compiled with AVX2 enabled.
@@ -87,6 +102,7 @@ mod tests {
 
     #[test]
     fn every_window_row_is_visited_once() {
+        // 37 rows: the last band is shorter than the others.
         let g = Grid::new([0.0, 0.0], 1.0, 37, 5).unwrap_or_else(|e| panic!("{e}"));
         let windows = vec![Some((0, 36, 0, 4)), None, Some((10, 12, 1, 2)), Some((36, 36, 4, 4))];
         struct Count;
@@ -95,8 +111,7 @@ mod tests {
                 row[k] += 1;
             }
         }
-        let mut out = vec![0u32; g.len()];
-        for_each_row(&g, &mut out, &windows, Count);
+        let out = rasterise(&g, 0u32, &windows, Count);
         for i in 0..g.ny {
             let row = &out[i * 5..(i + 1) * 5];
             assert_eq!(row[0], 1);

@@ -58,7 +58,9 @@ pub(crate) struct Prepared {
 /// Reusable buffers for [`Prepared::row_distances`].
 #[derive(Debug, Default)]
 pub(crate) struct Scratch {
+    /// x of the centre of every column, for the grid `(x0, r, nx)` in `xs_for`.
     xs: Vec<f64>,
+    xs_for: Option<(f64, f64, usize)>,
     d2: Vec<f64>,
     odd: Vec<f64>,
     /// The distances of the last row computed.
@@ -209,19 +211,23 @@ impl Prepared {
     pub(crate) fn row_distances(&self, grid: &Grid, i: usize, j0: usize, n: usize, s: &mut Scratch) {
         let y = grid.origin[1] + (i as f64 + 0.5) * grid.resolution;
         let (x0, r) = (grid.origin[0], grid.resolution);
-        // x = x0 + (j + 0.5)·r exactly as Grid::center computes it; j + 0.5 is exact in f64.
-        s.xs.clear();
-        s.xs.resize(n, 0.0);
-        let jf = j0 as f64 + 0.5;
-        for (k, x) in s.xs.iter_mut().enumerate() {
-            *x = x0 + (jf + k as f64) * r;
+        if s.xs_for != Some((x0, r, grid.nx)) {
+            // Column centres once per grid, exactly as Grid::center computes them.
+            s.xs = (0..grid.nx).map(|j| x0 + (j as f64 + 0.5) * r).collect();
+            s.xs_for = Some((x0, r, grid.nx));
         }
+        let xs = &s.xs[j0..j0 + n];
         s.d.clear();
         s.d.resize(n, f64::INFINITY);
         for part in &self.parts {
             match part {
+                Part::Rect(b) if self.parts.len() == 1 => {
+                    for (d, &x) in s.d.iter_mut().zip(xs) {
+                        *d = rect_distance(b, x, y);
+                    }
+                }
                 Part::Rect(b) => {
-                    for (d, &x) in s.d.iter_mut().zip(&s.xs) {
+                    for (d, &x) in s.d.iter_mut().zip(xs) {
                         *d = min(*d, rect_distance(b, x, y));
                     }
                 }
@@ -231,7 +237,7 @@ impl Prepared {
                     s.odd.clear();
                     s.odd.resize(n, 0.0);
                     for e in edges {
-                        edge_pass(e, y, &s.xs, &mut s.d2, &mut s.odd);
+                        edge_pass(e, y, xs, &mut s.d2, &mut s.odd);
                     }
                     for ((d, &d2), &odd) in s.d.iter_mut().zip(&s.d2).zip(&s.odd) {
                         let root = d2.sqrt();

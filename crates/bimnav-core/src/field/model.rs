@@ -212,8 +212,7 @@ impl FieldModel {
             .iter()
             .map(|o| o.as_ref().and_then(|c| if gains[c.group] == 0.0 || dm(c.group) == 0.0 { None } else { c.window }))
             .collect();
-        let mut out = vec![0.0f64; self.grid.len()];
-        bands::for_each_row(&self.grid, &mut out, &windows, EvalRows { model: self, gains, d_max: &dm });
+        let out = bands::rasterise(&self.grid, 0.0f64, &windows, EvalRows { model: self, gains, d_max: &dm });
         Ok(out)
     }
 
