@@ -139,7 +139,8 @@ fn smha<C: EdgeCost>(
         let mi = qi.min_key();
         // A stale anchor top only lowers OPEN_0's min key, so `mi <= w2·(that key)`
         // implies `mi <= w2·OPEN_0.minkey`: clean the anchor only when the test fails.
-        let q = if mi <= w2 * open[0].min_key() {
+        // (`mi` finite: an empty OPEN_i never wins, even against an empty anchor.)
+        let q = if mi < f64::INFINITY && mi <= w2 * open[0].min_key() {
             round
         } else {
             let a = &mut open[0];
@@ -267,6 +268,19 @@ mod tests {
         let a = astar(&g, &b, None, (0, 0), (11, 0), &p, None).unwrap_or_else(|e| panic!("{e}"));
         assert!((m.cost - a.cost).abs() <= 1e-9 * a.cost);
         assert_eq!(m.expansions.len(), 2);
+    }
+
+    #[test]
+    fn sealed_goal_with_a_guide_heuristic_is_no_path() {
+        // row 2: # # G #   the goal's only free neighbour, (1, 1), is diagonal
+        // row 1: . . # S   across two blocked sides: unreachable.
+        // row 0: # . . .
+        let g = Grid::new([0.0, 0.0], 1.0, 3, 4).unwrap_or_else(|e| panic!("{e}"));
+        let b = [true, false, false, false, false, false, true, false, true, true, false, true];
+        let guide: Vec<f64> = (0..12).map(|k| (k * 5 % 7) as f64).collect();
+        let p = SearchParams::default();
+        let r = mha_star(&g, &b, None, (1, 3), (2, 2), &p, &[&guide], None);
+        assert!(matches!(r, Err(Error::NoPath { .. })), "{r:?}");
     }
 
     #[test]
