@@ -492,56 +492,84 @@ def _get(d: Any, *keys: str) -> Any:
 
 
 def run_targets(results: dict) -> str:
-    """The issue's targets next to this run's figures (not asserted)."""
+    """The issue's targets next to this run's figures (not asserted). 'met' judges the
+    medians; the 'best run' column repeats the figure with the fastest run of each side
+    (less sensitive to other jobs on a shared machine)."""
     rows: list[list[str]] = []
 
-    def row(what: str, measured: str, target: str, ok: bool | None) -> None:
-        rows.append([what, measured, target, "n/a" if ok is None else "✓" if ok else "✗"])
+    def row(what: str, fig: Callable[[str], tuple[str, bool | None]], target: str) -> None:
+        med, ok = fig("median")
+        best, _ = fig("min")
+        rows.append([what, med, best, target, "n/a" if ok is None else "✓" if ok else "✗"])
 
     f = results.get("field", {})
     for n_obj, limit in ((100, 0.010), (500, 0.035)):
-        b = _get(f, f"1000/{n_obj}", "bimnav", "median")
-        b1 = _get(f, f"1000/{n_obj}", "bimnav_1t", "median")
-        row(f"field 1000² × {n_obj} objects", f"{msu(b)} (1T {msu(b1)})", f"≤ {limit * 1e3:.0f} ms", None if b is None else b <= limit)
+        def fig(st, n_obj=n_obj, limit=limit):
+            b = _get(f, f"1000/{n_obj}", "bimnav", st)
+            b1 = _get(f, f"1000/{n_obj}", "bimnav_1t", st)
+            return f"{msu(b)} (1T {msu(b1)})", None if b is None else b <= limit
+        row(f"field 1000² × {n_obj} objects", fig, f"≤ {limit * 1e3:.0f} ms")
     for n_obj in (10, 100, 500):
-        b = _get(f, f"1000/{n_obj}", "bimnav", "median")
-        b1 = _get(f, f"1000/{n_obj}", "bimnav_1t", "median")
-        w = _get(f, f"1000/{n_obj}", "windowed_edt", "median")
-        if w is not None:
-            row(f"field 1000² × {n_obj}: windowed EDT / bimnav", f"{ratio(w, b)} (1T {ratio(w, b1)})", "≥ 8×", None if b is None else w / b >= 8)
+        if _get(f, f"1000/{n_obj}", "windowed_edt") is None:
+            continue
+
+        def fig(st, n_obj=n_obj):
+            b = _get(f, f"1000/{n_obj}", "bimnav", st)
+            b1 = _get(f, f"1000/{n_obj}", "bimnav_1t", st)
+            w = _get(f, f"1000/{n_obj}", "windowed_edt", st)
+            return f"{ratio(w, b)} (1T {ratio(w, b1)})", None if b is None else w / b >= 8
+        row(f"field 1000² × {n_obj}: windowed EDT time / bimnav time", fig, "≥ 8×")
     for n_obj in (100, 500):
-        m = _get(results, "reweight", f"1000/{n_obj}", "model", "median")
-        if m is not None or f"1000/{n_obj}" in results.get("reweight", {}):
-            m1 = _get(results, "reweight", f"1000/{n_obj}", "model_1t", "median")
-            row(f"re-weight 1000² × {n_obj} objects, {N_FAMILIES} families", f"{msu(m)} (1T {msu(m1)})", "≤ 3 ms", None if m is None else m <= 0.003)
+        if f"1000/{n_obj}" not in results.get("reweight", {}):
+            continue
+
+        def fig(st, n_obj=n_obj):
+            m = _get(results, "reweight", f"1000/{n_obj}", "model", st)
+            m1 = _get(results, "reweight", f"1000/{n_obj}", "model_1t", st)
+            return f"{msu(m)} (1T {msu(m1)})", None if m is None else m <= 0.003
+        row(f"re-weight 1000² × {n_obj} objects, {N_FAMILIES} families", fig, "≤ 3 ms")
     for kind in ("uniform", "weighted"):
         a = _get(results, "search", f"1000/{kind}", "astar")
         pa = _get(results, "search", f"1000/{kind}", "pyastar2d")
         mh = _get(results, "search", f"1000/{kind}", "mha")
         if not a or "median" not in a:
             continue
-        eps = a["expansions"] / a["median"]
-        row(f"astar 1000² {kind}: expansions/s", f"{eps / 1e6:.1f} M/s", "≥ 15 M/s", eps >= 15e6)
+        row(f"astar 1000² {kind}: expansions/s",
+            lambda st, a=a: (f"{a['expansions'] / a[st] / 1e6:.1f} M/s", a["expansions"] / a[st] >= 15e6), "≥ 15 M/s")
         if pa and pa.get("median"):
-            row(f"astar 1000² {kind}: pyastar2d time / astar time", ratio(pa["median"], a["median"]), "≥ 2×", pa["median"] / a["median"] >= 2)
+            row(f"astar 1000² {kind}: pyastar2d time / astar time",
+                lambda st, a=a, pa=pa: (ratio(pa[st], a[st]), pa[st] / a[st] >= 2), "≥ 2×")
+            if pa.get("expansions"):
+                def fig(st, a=a, pa=pa):
+                    mine, theirs = a["expansions"] / a[st], pa["expansions"] / pa[st]
+                    return f"{mine / theirs:.2f}× ({mine / 1e6:.1f} vs {theirs / 1e6:.1f} M/s)", None
+                row(f"astar 1000² {kind}: expansions/s / pyastar2d's (different graphs)", fig, "(information)")
         if mh and mh.get("median") and mh.get("expansions"):
-            per = (mh["median"] / mh["expansions"]) / (a["median"] / a["expansions"])
-            row(f"mha 1000² {kind}: time per expansion / astar's", f"{per:.2f}×", "≤ 1.5×", per <= 1.5)
-    p = _get(results, "paper", "default", "field+occupancy+mha", "median")
-    p1 = _get(results, "paper", "single_thread", "field+occupancy+mha", "median")
-    row("paper scale (25k cells, 16 objects): field + occupancy + mha", f"{msu(p, 2)} (1T {msu(p1, 2)})", "< 10 ms", None if p is None else p < 0.010)
+            def fig(st, a=a, mh=mh):
+                per = (mh[st] / mh["expansions"]) / (a[st] / a["expansions"])
+                return f"{per:.2f}×", per <= 1.5
+            row(f"mha 1000² {kind}: time per expansion / astar's", fig, "≤ 1.5×")
+
+    def paper(st):
+        p = _get(results, "paper", "default", "field+occupancy+mha", st)
+        p1 = _get(results, "paper", "single_thread", "field+occupancy+mha", st)
+        return f"{msu(p, 2)} (1T {msu(p1, 2)})", None if p is None else p < 0.010
+    row("paper scale (25k cells, 16 objects): field + occupancy + mha", paper, "< 10 ms")
     mem = results.get("memory", {})
     if "hwm" in mem:
-        row(f"memory {int(math.isqrt(mem['cells']))}² × {mem['objects']:,} objects: potential + occupancy peak RSS", f"{mem['hwm'] / (1 << 20):.0f} MB", "< 1024 MB", mem["hwm"] < (1 << 30))
+        row(f"memory {int(math.isqrt(mem['cells']))}² × {mem['objects']:,} objects: potential + occupancy peak RSS",
+            lambda st: (f"{mem['hwm'] / (1 << 20):.0f} MB", mem["hwm"] < (1 << 30)), "< 1024 MB")
     checks = results.get("search_checks")
     if checks is not None:
-        row("search oracles (astar = dijkstra = heapq = networkx cost; mha ≤ w1·w2·opt)", "all agree" if not checks else "; ".join(checks), "agree", not checks)
+        row("search oracles (astar = dijkstra = heapq = networkx cost; mha ≤ w1·w2·opt)",
+            lambda st: ("all agree" if not checks else "; ".join(checks), not checks), "agree")
     fe = _get(results, "field_errors", "bimnav_field_max_abs")
     if fe is not None:
-        row("field vs shapely exact, max |ΔG|", f"{fe:.1e}", "≈ 0", fe < 1e-9)
-    results["targets"] = [dict(zip(["what", "measured", "target", "met"], r)) for r in rows]
-    return table("Targets of the core issue (not asserted)", ["what", "measured", "target", "met"], rows,
-                 ["1T = RAYON_NUM_THREADS=1; the other figures use the default pool (all cores)."])
+        row("field vs shapely exact, max |ΔG|", lambda st: (f"{fe:.1e}", fe < 1e-9), "≈ 0")
+    header = ["what", "measured (medians)", "best run", "target", "met"]
+    results["targets"] = [dict(zip(header, r)) for r in rows]
+    return table("Targets of the core issue (not asserted)", header, rows,
+                 ["1T = RAYON_NUM_THREADS=1; the other figures use the default pool (all cores). 'met' judges the medians."])
 
 
 def run_paper(bim: dict, bim1: dict | None, results: dict) -> str:
