@@ -500,7 +500,8 @@ def run_targets(results: dict) -> str:
     def row(what: str, fig: Callable[[str], tuple[str, bool | None]], target: str) -> None:
         med, ok = fig("median")
         best, _ = fig("min")
-        rows.append([what, med, best, target, "n/a" if ok is None else "✓" if ok else "✗"])
+        met = "—" if target.startswith("(") else "n/a" if ok is None else "✓" if ok else "✗"
+        rows.append([what, med, best, target, met])
 
     f = results.get("field", {})
     for n_obj, limit in ((100, 0.010), (500, 0.035)):
