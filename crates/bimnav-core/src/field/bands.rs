@@ -65,6 +65,34 @@ where
     out
 }
 
+/// A piece of work that, like the band loop, is worth compiling a second time for AVX2.
+pub(crate) trait Job {
+    /// What the job returns.
+    type Out;
+    /// Do the work; implementations should be `#[inline(always)]`.
+    fn run(&self) -> Self::Out;
+}
+
+/// Run `job`, in its AVX2 compilation when the CPU has AVX2 (same results bit for bit).
+pub(crate) fn run_job<J: Job>(job: &J) -> J::Out {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, checked just above.
+        return unsafe { job_avx2(job) };
+    }
+    job.run()
+}
+
+/// [`Job::run`] compiled with AVX2 enabled.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn job_avx2<J: Job>(job: &J) -> J::Out {
+    job.run()
+}
+
 /// [`band_generic`] compiled with AVX2 enabled.
 ///
 /// # Safety

@@ -42,10 +42,28 @@ struct Cached {
     expd: Vec<f64>,
 }
 
-impl Cached {
-    fn build(p: &Prepared, grid: &Grid, reach: f64, decay: f64, group: usize) -> Self {
+/// Building one object's cache (a [`bands::Job`], so that it gets the AVX2 compilation).
+struct Build<'a> {
+    p: &'a Prepared,
+    grid: &'a Grid,
+    reach: f64,
+    decay: f64,
+    group: usize,
+}
+
+impl bands::Job for Build<'_> {
+    type Out = Cached;
+
+    #[inline(always)]
+    fn run(&self) -> Cached {
+        let Build { p, grid, reach, decay, group } = *self;
         let mut c = Cached { group, window: None, runs: Vec::new(), dist: Vec::new(), expd: Vec::new() };
         let Some((i0, i1, _, _)) = p.window(grid, reach) else { return c };
+        // Reserve once: the row spans bound the cells kept.
+        let cap: usize = (i0..=i1).map(|i| p.row_span(grid, i, reach).map_or(0, |(a, b)| b - a + 1)).sum();
+        c.dist.reserve_exact(cap);
+        c.expd.reserve_exact(cap);
+        c.runs.reserve_exact(i1 - i0 + 1);
         let mut s = Scratch::default();
         let (mut first, mut last, mut jmin, mut jmax) = (usize::MAX, 0, usize::MAX, 0);
         for i in i0..=i1 {
@@ -54,10 +72,12 @@ impl Cached {
                 p.row_distances(grid, i, a, b - a + 1, &mut s);
                 let d = &s.d;
                 if let (Some(u), Some(v)) = (d.iter().position(|&d| d < reach), d.iter().rposition(|&d| d < reach)) {
-                    for &d in &d[u..=v] {
-                        let near = d < reach;
-                        c.dist.push(if near { d } else { f64::INFINITY });
-                        c.expd.push(if near { falloff(d, decay) } else { 0.0 });
+                    let (d, at) = (&d[u..=v], c.dist.len());
+                    c.dist.resize(at + d.len(), 0.0);
+                    c.expd.resize(at + d.len(), 0.0);
+                    for ((o, e), &d) in c.dist[at..].iter_mut().zip(&mut c.expd[at..]).zip(d) {
+                        let f = falloff(d, decay);
+                        (*o, *e) = if d < reach { (d, f) } else { (f64::INFINITY, 0.0) };
                     }
                     run = Run { j0: (a + u) as u32, len: (v - u + 1) as u32, off: run.off };
                     (first, last, jmin, jmax) = (first.min(i), i, jmin.min(a + u), jmax.max(a + v));
@@ -73,6 +93,12 @@ impl Cached {
         c.runs.drain(..first - i0);
         c.window = Some((first, last, jmin, jmax));
         c
+    }
+}
+
+impl Cached {
+    fn build(p: &Prepared, grid: &Grid, reach: f64, decay: f64, group: usize) -> Self {
+        bands::run_job(&Build { p, grid, reach, decay, group })
     }
 
     /// The run of row `i` (which must lie in the window).
