@@ -16,6 +16,7 @@
 //! language prompt) cost only a sparse weighted sum.
 
 mod bands;
+mod falloff;
 pub(crate) mod kernel;
 mod model;
 
@@ -25,7 +26,8 @@ pub use model::FieldModel;
 use crate::error::{Error, Result};
 use crate::geometry::Footprint;
 use crate::grid::{self, Grid};
-use kernel::{falloff, Prepared};
+use falloff::falloff;
+use kernel::Prepared;
 
 /// Check that every gain is finite and `>= 0`; `name` is the argument's name.
 pub(crate) fn check_gains(name: &str, gains: &[f64]) -> Result<()> {

@@ -9,7 +9,8 @@
 //! sums the same values in the same object order as [`potential`](super::potential),
 //! so the two agree bit for bit.
 
-use super::kernel::{falloff, Prepared, Scratch, Window};
+use super::falloff::falloff;
+use super::kernel::{Prepared, Scratch, Window};
 use super::{bands, check_d_max, check_decay, check_gains};
 use crate::error::{Error, Result};
 use crate::geometry::Footprint;
