@@ -88,3 +88,13 @@ def test_suffixes_are_stripped(stem, tail):
 def test_revit_names_give_the_part_before_the_first_colon(stem, typ, rest):
     family, original = family_from_ifc(f"{stem}:{typ}:{rest}", "Other", "Other", "IfcWall")
     assert original == stem and family == normalise_family(stem)
+
+
+def test_docstring_examples_run():
+    import doctest
+
+    import bimnav.bim
+    import bimnav.bim.families
+
+    for module in (bimnav.bim.families, bimnav.bim):
+        assert doctest.testmod(module).failed == 0

@@ -210,3 +210,14 @@ def test_progress_bar_on_request_and_for_big_models_on_a_terminal(capsys, monkey
     for total, progress, shown in cases:
         with progress_bar(total, progress, "x") as bar:
             assert bar.disable is not shown
+
+
+def test_fast_geometry_kernel_matches_open_cascade(monkeypatch):
+    import bimnav.bim.ifc as ifc
+
+    fast = bimnav.load(sample_path(), cache=False, doors="closed")
+    monkeypatch.setattr(ifc, "GEOMETRY_LIBRARY", "opencascade")
+    occ = bimnav.load(sample_path(), cache=False, doors="closed")
+    assert [o.id for o in fast.objects] == [o.id for o in occ.objects]
+    for a, b in zip(fast.objects, occ.objects):
+        assert _shape(a).symmetric_difference(_shape(b)).area < 1e-9
