@@ -3,13 +3,16 @@
 
     python benches/bench_load.py                 # all samples, writes benches/README.md
     python benches/bench_load.py --no-write      # print the table only
+    python benches/bench_load.py --occ           # also time the plain Open CASCADE kernel
     BIMNAV_SAMPLES=/path/to/samples python benches/bench_load.py
 
 Samples come from ``$BIMNAV_SAMPLES`` or ``<repo>/../shared/bim-samples`` (plus the bundled
 sample building). For each file: *cold* is ``bimnav.load(path, cache=False)`` (open, triangulate
 on every core, slice, repair), *cached* is a second load from a disk cache in a temporary
-folder (hash the file, read the scene JSON entry). The figures, with the machine (nproc, CPU
-model) and the date, replace the "BIM load and slice" section of benches/README.md.
+folder (hash the file, read the scene JSON entry). With ``--occ``, a third cold load uses
+ifcopenshell's plain Open CASCADE kernel, what a user of ifcopenshell gets by default, for the
+ratio to bimnav's hybrid kernel on the same file in the same run. The figures, with the machine
+(nproc, CPU model) and the date, replace the "BIM load and slice" section of benches/README.md.
 """
 
 from __future__ import annotations
@@ -66,8 +69,9 @@ def machine() -> str:
     return f"{os.cpu_count()} cores (nproc), {cpu}, Python {platform.python_version()}{load}"
 
 
-def run() -> list[dict]:
+def run(occ: bool = False) -> list[dict]:
     import bimnav
+    import bimnav.bim.ifc as ifc
 
     rows = []
     for path in samples():
@@ -82,7 +86,17 @@ def run() -> list[dict]:
                 cached = bimnav.load(path, cache=tmp, progress=False)
                 warm = time.perf_counter() - t0
                 assert cached.from_cache
+            plain = None
+            if occ and path.suffix.lower() == ".ifc":
+                kernel, ifc.GEOMETRY_LIBRARY = ifc.GEOMETRY_LIBRARY, "opencascade"
+                try:
+                    t0 = time.perf_counter()
+                    bimnav.load(path, cache=False, progress=False)
+                    plain = time.perf_counter() - t0
+                finally:
+                    ifc.GEOMETRY_LIBRARY = kernel
         row = {
+            "occ": plain,
             "file": path.name,
             "elements": elements(path),
             "storeys": len(b.storeys),
@@ -99,15 +113,21 @@ def run() -> list[dict]:
 
 
 def table(rows: list[dict]) -> str:
-    lines = [
-        "| file | elements | storeys | rooms | objects | families | repairs | cold s | cached s | cold / cached |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
-    ]
+    occ = any(r["occ"] is not None for r in rows)
+    head = "| file | elements | storeys | rooms | objects | families | repairs | cold s | cached s | cold / cached |"
+    rule = "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
+    if occ:
+        head += " Open CASCADE cold s | OCC / bimnav cold |"
+        rule += " ---: | ---: |"
+    lines = [head, rule]
     for r in rows:
-        lines.append(
+        line = (
             f"| {r['file']} | {r['elements']} | {r['storeys']} | {r['rooms']} | {r['objects']} | {r['families']} "
             f"| {r['repairs']} | {r['cold']:.2f} | {r['cached']:.3f} | {r['cold'] / r['cached']:.0f}x |"
         )
+        if occ:
+            line += f" {r['occ']:.2f} | {r['occ'] / r['cold']:.1f}x |" if r["occ"] is not None else " - | - |"
+        lines.append(line)
     return "\n".join(lines)
 
 
@@ -121,7 +141,9 @@ def section(rows: list[dict]) -> str:
         "Cold: `bimnav.load(path, cache=False)` with the default plane cut at 0.3 m (open the file, "
         "triangulate with ifcopenshell on every core, slice, repair). Cached: the second load from the "
         "disk cache (SHA-256 of the file + reading the scene JSON entry). *elements*: IFC products with a "
-        "representation (or mesh nodes); *objects*: obstacles found at slicing height.",
+        "representation (or mesh nodes); *objects*: obstacles found at slicing height. *Open CASCADE*: the "
+        "same cold load with ifcopenshell's default kernel instead of bimnav's hybrid CGAL/Open CASCADE one "
+        "(identical footprints, see `bimnav.bim.ifc`).",
         "",
         table(rows),
         END,
@@ -140,8 +162,9 @@ def write(text: str) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--no-write", action="store_true", help="print only; leave benches/README.md alone")
+    parser.add_argument("--occ", action="store_true", help="also time IFC loads with the plain Open CASCADE kernel")
     args = parser.parse_args()
-    rows = run()
+    rows = run(occ=args.occ)
     text = section(rows)
     print(text)
     if not args.no_write:

@@ -4,7 +4,8 @@
   (``use-world-coords``) and metres; openings are subtracted, so door gaps stay open. The kernel
   is :data:`GEOMETRY_LIBRARY`, ifcopenshell's hybrid of CGAL's simple kernel and Open CASCADE:
   on the shared samples it gives the same footprints as Open CASCADE alone (symmetric
-  difference under 1e-4 m^2 per element) 2-14 times faster, most on faceted breps.
+  difference under 1e-4 m^2 per element) 1.4-18 times faster, most on faceted breps (see
+  benches/README.md, "BIM load and slice").
 - **Storeys** are the ``IfcBuildingStorey`` entities sorted by elevation. ``Storey.elevation`` is
   the Elevation attribute times the project's length unit (mm in SampleHouse4), or the storey's
   placement height when the attribute is missing. Slicing heights are measured from the
