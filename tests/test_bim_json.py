@@ -133,3 +133,13 @@ def test_round_trip_of_the_sample_keeps_every_field(tmp_path):
             o2.id, o2.family, o2.ifc_class, o2.name, o2.room, o2.z_range, o2.original_name, o2.original_family)
         assert area(o1.footprint) == area(o2.footprint)
     assert j.storeys[0].rooms[0].id == b.storeys[0].rooms[0].id
+
+
+def test_storey_option_selects_a_storey(tmp_path):
+    data = json.loads(json.dumps(HAND))
+    data["storeys"].append({"name": "Level 2", "elevation": 3.0, "objects": []})
+    path = _write(tmp_path, data)
+    assert [s.name for s in bimnav.load(path, storey="Level 2").storeys] == ["Level 2"]
+    assert [s.name for s in bimnav.load(path, storey=0).storeys] == ["Level 1"]
+    with pytest.raises(bimnav.InvalidParamsError, match=r"no storey 'Roof'.*Level 1.*Level 2"):
+        bimnav.load(path, storey="Roof")

@@ -46,7 +46,7 @@ from .progress import progress_bar
 __all__ = ["read_ifc", "DEFAULT_STOREY"]
 
 DEFAULT_STOREY = "Level 1"
-GEOMETRY_LIBRARY = "hybrid-cgal-simple-opencascade"
+GEOMETRY_LIBRARY: Any = "hybrid-cgal-simple-opencascade"
 """ifcopenshell geometry kernel: CGAL's simple kernel first (fast on faceted breps: 0.2 s instead
 of 1.5 s per Revit chair), Open CASCADE for what it cannot do (booleans, curved solids)."""
 _NOT_OBSTACLES = ("IfcFeatureElement", "IfcVirtualElement", "IfcSlab", "IfcRoof", "IfcCovering")

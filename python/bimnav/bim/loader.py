@@ -6,7 +6,7 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
-from .._errors import BimLoadError, BimnavError
+from .._errors import BimLoadError, BimnavError, InvalidParamsError
 from . import cache as _cache
 from .errors import load_error
 from .families import apply_alias
@@ -116,11 +116,20 @@ def load(
         building = _load_cached(source, kind, opts, cache, progress)
     building.source = source
     building.params = {**opts.key(), "format": kind}
+    if storey is not None and kind != "ifc":  # the IFC reader selects before triangulating
+        building.storeys = [_only(building, storey)]
     if aliases:
         for obj in building.objects:
             obj.family = apply_alias(obj.family, obj.original_family, aliases)
     building.link_bounds()
     return building
+
+
+def _only(building: Building, key: str | int):
+    try:
+        return building.storey(key)
+    except (KeyError, IndexError) as exc:
+        raise InvalidParamsError(str(exc.args[0])) from None
 
 
 def _load_cached(source: str, kind: str, opts: LoadOptions, cache, progress: bool | None) -> Building:
