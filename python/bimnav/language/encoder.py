@@ -28,6 +28,7 @@ import json
 import math
 import os
 import struct
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -177,6 +178,36 @@ def load_safetensors(path: Path) -> dict[str, np.ndarray]:
     return out
 
 
+@dataclass
+class Words:
+    """The words of one sentence: lower-case text, character spans and contextual vectors."""
+
+    text: list[str]
+    spans: list[tuple[int, int]]
+    vectors: np.ndarray  # (len(text), 384) float32, unit rows
+
+
+def _word_groups(enc: Any) -> list[list[int]]:
+    """Token positions of each word of one encoding (word pieces grouped, specials dropped)."""
+    groups: dict[int, list[int]] = {}
+    for pos, wid in enumerate(enc.word_ids):
+        if wid is not None and enc.attention_mask[pos]:
+            groups.setdefault(wid, []).append(pos)
+    return [groups[w] for w in sorted(groups)]
+
+
+def _merge_pieces(sentence: str, enc: Any, states: np.ndarray) -> Words:
+    text, spans, vecs = [], [], []
+    for pos in _word_groups(enc):
+        lo, hi = enc.offsets[pos[0]][0], enc.offsets[pos[-1]][1]
+        v = states[pos].mean(0)
+        text.append(sentence[lo:hi].lower())
+        spans.append((lo, hi))
+        vecs.append(v / max(float(np.linalg.norm(v)), 1e-12))
+    arr = np.array(vecs, dtype=np.float32).reshape(len(vecs), _HIDDEN)
+    return Words(text, spans, arr)
+
+
 def _layer_norm(x: np.ndarray, w: np.ndarray, b: np.ndarray) -> np.ndarray:
     mu = x.mean(-1, keepdims=True)
     var = ((x - mu) ** 2).mean(-1, keepdims=True)
@@ -231,6 +262,39 @@ class Encoder:
                 ids, mask = self.tokenize([sentences[i] for i in idx])
                 out[idx] = self._pool(self._forward(ids, mask), mask)
         return out
+
+    def encode_words(self, sentences: Sequence[str], batch_size: int = 32
+                     ) -> tuple[np.ndarray, list[Words]]:
+        """Sentence embeddings (as :meth:`encode`) and, from the same forward pass, one
+        contextual vector per word of each sentence.
+
+        A word is a run of word pieces ("un", "##plug", "##ged"); its vector is the mean of
+        its pieces' last-layer states, L2-normalised. Returns ``(embeddings, words)`` with
+        ``words[i]`` a :class:`Words` for sentence i.
+        """
+        if isinstance(sentences, str):
+            raise TypeError("encode_words() takes a list of sentences, not one string")
+        out = np.empty((len(sentences), _HIDDEN), dtype=np.float32)
+        words: list[Words | None] = [None] * len(sentences)
+        order = sorted(range(len(sentences)), key=lambda i: len(sentences[i]))
+        with _BlasThreads(self.blas_threads):
+            for start in range(0, len(order), batch_size):
+                idx = order[start:start + batch_size]
+                texts = [sentences[i] for i in idx]
+                encs = self.tokenizer.encode_batch(texts)  # type: ignore[attr-defined]
+                ids = np.array([e.ids for e in encs], dtype=np.int64)
+                mask = np.array([e.attention_mask for e in encs], dtype=np.int64)
+                x = self._forward(ids, mask)
+                out[idx] = self._pool(x, mask)
+                for j, i in enumerate(idx):
+                    words[i] = _merge_pieces(texts[j], encs[j], x[j])
+        return out, [w for w in words if w is not None]
+
+    def word_texts(self, sentences: Sequence[str]) -> list[list[str]]:
+        """The words :meth:`encode_words` would return, from the tokenizer alone (no model)."""
+        encs = self.tokenizer.encode_batch(list(sentences))  # type: ignore[attr-defined]
+        return [[s[e.offsets[p[0]][0]:e.offsets[p[-1]][1]].lower() for p in _word_groups(e)]
+                for s, e in zip(sentences, encs)]
 
     def _forward(self, ids: np.ndarray, mask: np.ndarray) -> np.ndarray:
         w = self.w
