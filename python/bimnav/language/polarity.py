@@ -75,6 +75,26 @@ SAFE: dict[str, float] = {
     "inspected": 0.4, "harmlessly": 0.8, "low risk": 1.0, "no risk": 1.0,
 }
 
+#: Compounds that contain a cue word but name a thing, not a hazard or a reassurance:
+#: they are read as one neutral token ("welding machine" is a family, "fire door" a door).
+NEUTRAL_COMPOUNDS = {"welding machine", "welding machines", "welding set", "cutting disc",
+                     "grinding disc", "cutting tool", "fire door", "fire doors", "fire exit",
+                     "fire extinguisher", "fire alarm", "safety manual", "safe room",
+                     "clear view", "mind map", "warning sign", "warning signs", "first aid",
+                     "running water", "free time", "off site"}
+#: "off" is a safe state only after "is/are/..." or closing a clause ("the engines off"); after
+#: a verb it is a direction ("dropping off", "taken off", "fell off").
+_OFF_STATE_BEFORE = {"is", "are", "was", "were", "be", "been", "all", "now", "stay", "stays",
+                     "remain", "remains", "kept", "still", "left", "switched", "turned"}
+_MOTION_VERBS = {"fell", "came", "broke", "took", "knocked", "cut", "blew", "flew", "went",
+                 "got", "slid", "tore", "taken", "fallen", "come", "gone"}
+
+#: "left" is a departure ("the crew left") unless it has an object ("left a ladder",
+#: "left the torch lit"): then something was left behind, which is not reassuring.
+_LEFT_OBJECT = {"a", "an", "the", "it", "them", "his", "her", "their", "its", "some", "this",
+                "that", "these", "those", "our", "your", "my", "one", "two", "tools", "open",
+                "on", "running", "behind", "out", "over", "lying", "loose"}
+
 NEGATORS = {"no", "not", "never", "nothing", "none", "nobody", "without", "neither", "nor",
             "cannot", "zero", "hardly", "no one"}
 FLIP_MODIFIERS = {"low": 0.9, "little": 0.8, "minimal": 0.9, "reduced": 0.7, "minor": 0.6}
@@ -142,15 +162,7 @@ def split_clauses(text: str) -> list[tuple[str, bool]]:
 
 def clause_cues(clause: str, exclaimed: bool) -> list[Cue]:
     toks = _tokens(clause)
-    raw = " ".join(toks)
-    prohibition = raw.startswith(PROHIBITION_STARTS)
-    verb_idx = next((i for i, t in enumerate(toks) if t not in {"please", "do", "not", "never"}),
-                    None)
-    if prohibition and verb_idx is not None and toks[verb_idx] in REASSURANCE_VERBS:
-        prohibition = False
-    hedge = min([HEDGES[t] for t in toks if t in HEDGES] + [1.0])
-    if clause.endswith("?"):
-        hedge = min(hedge, 0.5)
+    prohibition, hedge = clause_context(clause)
     cues: list[Cue] = []
     neg_until, flip_until, boost, boost_until = -1, -1, 1.0, -1
     i = 0
@@ -159,10 +171,15 @@ def clause_cues(clause: str, exclaimed: bool) -> list[Cue]:
         for n in range(_PHRASE_LEN, 0, -1):
             phrase = " ".join(toks[i:i + n])
             if len(toks[i:i + n]) == n and (phrase in DANGER or phrase in SAFE
-                                            or phrase in NEGATORS or phrase in DIMINISHERS):
+                                            or phrase in NEGATORS or phrase in DIMINISHERS
+                                            or phrase in NEUTRAL_COMPOUNDS):
                 matched = (phrase, n)
                 break
         phrase, n = matched if matched else (toks[i], 1)
+        if phrase in NEUTRAL_COMPOUNDS or (phrase == "off" and not _off_is_state(toks, i)) \
+                or (phrase == "left" and i + 1 < len(toks) and toks[i + 1] in _LEFT_OBJECT):
+            i += n
+            continue
         if phrase in DANGER or phrase in SAFE:
             w = DANGER.get(phrase, 0.0) - SAFE.get(phrase, 0.0)
             cue = Cue(phrase, w)
@@ -195,6 +212,43 @@ def clause_cues(clause: str, exclaimed: bool) -> list[Cue]:
             cue.weight *= hedge
             cue.notes.append("hedged")
     return cues
+
+
+def _off_is_state(toks: list[str], i: int) -> bool:
+    prev = toks[i - 1] if i > 0 else ""
+    if prev in _OFF_STATE_BEFORE:
+        return True
+    verb = prev in _MOTION_VERBS or prev.endswith(("ing", "ed"))
+    return i == len(toks) - 1 and not verb
+
+
+def clause_context(clause: str) -> tuple[bool, float]:
+    """``(prohibition, hedge)`` of a clause, as :func:`clause_cues` applies them: whether it
+    is a prohibition that does not flip its cues ("don't go near ..."), and the factor a hedge
+    or a question scales it by (1.0 when none)."""
+    toks = _tokens(clause)
+    raw = " ".join(toks)
+    prohibition = raw.startswith(PROHIBITION_STARTS)
+    verb_idx = next((i for i, t in enumerate(toks) if t not in {"please", "do", "not", "never"}),
+                    None)
+    if prohibition and verb_idx is not None and toks[verb_idx] in REASSURANCE_VERBS:
+        prohibition = False
+    hedge = min([HEDGES[t] for t in toks if t in HEDGES] + [1.0])
+    if clause.endswith("?"):
+        hedge = min(hedge, 0.5)
+    return prohibition, hedge
+
+
+def clause_spans(text: str) -> list[tuple[int, int, bool]]:
+    """``(start, end, exclaimed)`` character spans of the clauses of :func:`split_clauses`."""
+    out, pos = [], 0
+    for m in _CLAUSE.finditer(text + "."):
+        piece = text[pos:m.start()]
+        if piece.strip():
+            lead = len(piece) - len(piece.lstrip())
+            out.append((pos + lead, pos + len(piece.rstrip()), "!" in m.group(0)))
+        pos = m.end()
+    return out
 
 
 def is_instruction(text: str) -> bool:
