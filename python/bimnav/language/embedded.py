@@ -1,31 +1,42 @@
 """The embedded backend: offline scoring with all-MiniLM-L6-v2 (numpy), no key, no network.
 
-**Direction** of a prompt, ``danger`` in [-1, 1]:
+**Direction** of a prompt, ``danger`` in [-1, 1], from three signals:
 
+- *cue sum* ``L`` of :mod:`~bimnav.language.polarity`: a danger/safety lexicon with negation,
+  prohibitions, intensifiers and hedges;
+- *situation evidence* ``u`` of :mod:`~bimnav.language.situational`: the prompt's words
+  compared with banks of hazardous situations (OSHA's Focus Four and other common causes),
+  their safe mirror states and neutral remarks (:mod:`~bimnav.language.situations`), in units
+  of what neutral remarks score (the noise level); it is what carries "A load is swinging over the
+  path" or "The saws have been packed away", which have no danger *word*;
 - *anchor axis* ``A``: the prompt's embedding minus the mean of
   :data:`~bimnav.language.anchors.NEUTRAL_INSTRUCTIONS`, projected on the mean difference of the
-  :data:`~bimnav.language.anchors.POLARITY_PAIRS` (dangerous minus safe), scaled so that the
-  dangerous anchors project to +1 and the safe ones to -1;
-- *cue sum* ``L`` of :mod:`~bimnav.language.polarity` (lexicon, negation, intensifiers);
-- ``danger = tanh(1.1·L + 0.3·A·min(1, |L|))`` when the prompt has cues. Without cues, a plain
-  task instruction ("Count the tables") gets 0; a statement ("The grinders are unplugged")
-  gets a weak nudge from the axis alone, ``0.35·tanh(1.5·A)``, bounded so that it moves a
-  coefficient by less than the neutral-prompt bar, and flagged low-confidence: the encoder
-  by itself is right on the direction of such statements only about 4 times in 5. A dead zone
-  (:data:`DEAD_ZONE`) then maps small values to exactly "no information".
+  :data:`~bimnav.language.anchors.POLARITY_PAIRS`, scaled to +1/-1 at the anchors.
+
+With cues: ``danger = tanh(1.1·L + CUE_BANK·u + 0.3·A·min(1, |L|))``: the lexicon leads, the
+situation evidence can outvote a weak cue. Without cues, a plain task instruction ("Count the
+tables", "Note the serial number on the excavator") gets 0 unless its situation evidence
+exceeds :data:`INSTRUCTION_BAR` units; a statement gets the bounded
+``WEAK_CAP·tanh(BANK_SLOPE·u') + STRONG_GAIN·tanh(max(0, |u'| - STRONG_AT))`` (signed, with
+``u' = u + AXIS_MIX·A``): within the range neutral remarks reach, it moves a coefficient by
+less than 0.08, because the banks alone are right only about 4 times in 5 on statements they
+have not seen; only evidence beyond :data:`STRONG_AT` noise units moves it further. A dead zone
+(:data:`DEAD_ZONE`) then maps small values to exactly "no information".
 
 **Evidence** per family: ``e = 0.5 + 0.48·danger·w``. A family named in a clause takes that
-clause's cues (``w`` = the match strength); a family not named takes the cues of the clauses
-that name no family, with ``w = 0.55 + 0.45·hazard`` when the prompt names no family at all
-(a general warning matters most for hazards), or :data:`SPILL` when it names others.
+clause's cues and situation evidence (``w`` = the match strength); a family not named takes
+those of the clauses that name no family, with ``w = 0.55 + 0.45·hazard`` when the prompt
+names no family at all (a general warning matters most for hazards), or :data:`SPILL` when it
+names others.
 
 **Priors**: ``hazard`` = logistic of (mean of the top-2 cosines of "a {family}" to
 :data:`~bimnav.language.anchors.HAZARD_DESCRIPTIONS`) minus (the same for
 :data:`~bimnav.language.anchors.STATIC_DESCRIPTIONS`); ``prior = 0.1 + 0.8·hazard``. The
 ``context`` argument is recorded but not used: the encoder has no way to condition on it.
 
-**Confidence**: high when cues are strong and the axis agrees with them, low when they
-disagree or when only the axis spoke; below 0.5 the evidence is flagged ``low_confidence``.
+**Confidence**: high when cues are strong and the axis and situation evidence agree with
+them, low when they disagree; situation evidence alone gives 0.3-0.6 (beyond one noise unit),
+so such scores are flagged ``low_confidence``.
 """
 
 from __future__ import annotations
@@ -36,17 +47,31 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from . import anchors
+from . import anchors, situations
 from .cache import cached_array
 from .encoder import Encoder
-from .polarity import Cue, clause_cues, is_instruction, split_clauses
+from .encoder import Words
+from .polarity import Cue, clause_context, clause_cues, clause_spans, is_instruction, split_clauses
 from .protocol import Evidence, clamp
+from .situational import SituationBank, SituationScore, affirm, word_split
 from .targeting import Match, Targeter, humanise, phrases, words
 
-SCORER_VERSION = "scorer-v1"
+SCORER_VERSION = "scorer-v2"
 DEAD_ZONE = 0.2
 SPILL = 0.25
 _GAIN = 0.48
+#: Situation evidence alone (noise units u): danger = WEAK_CAP·tanh(BANK_SLOPE·u)
+#: + STRONG_GAIN·tanh(u - STRONG_AT) beyond STRONG_AT.
+WEAK_CAP = 0.33
+BANK_SLOPE = 4.0
+STRONG_AT = 2.0
+STRONG_GAIN = 0.45
+#: Weight of situation evidence (noise units) next to lexicon cues.
+CUE_BANK = 0.6
+#: Noise units a plain task instruction's situation evidence must exceed to count at all.
+INSTRUCTION_BAR = 3.0
+#: Weight of the polarity axis (in noise units per axis unit) in uncued statements.
+AXIS_MIX = 0.05
 
 
 class Embedded:
@@ -66,6 +91,7 @@ class Embedded:
                  memo_size: int = 4096) -> None:
         self.encoder = encoder or Encoder.load()
         self._memo: OrderedDict[str, np.ndarray] = OrderedDict()
+        self._words: OrderedDict[str, Words] = OrderedDict()
         self._memo_size = memo_size
         pairs = anchors.POLARITY_PAIRS
         texts = ([a for a, _ in pairs] + [b for _, b in pairs] + anchors.NEUTRAL_INSTRUCTIONS
@@ -82,10 +108,12 @@ class Embedded:
         self._pos = float(((dang - self._origin) @ self._axis).mean())
         self._neg = float(-((safe - self._origin) @ self._axis).mean())
         self.targeter = Targeter(self.embed)
+        self.situations = SituationBank(self.encoder, cache_dir)
 
     @property
     def fingerprint(self) -> str:
-        return f"embedded:{self.encoder.name}:{anchors.ANCHORS_VERSION}:{SCORER_VERSION}"
+        return (f"embedded:{self.encoder.name}:{anchors.ANCHORS_VERSION}:"
+                f"{situations.BANK_VERSION}:{SCORER_VERSION}")
 
     def embed(self, texts: Sequence[str]) -> np.ndarray:
         """Embeddings of ``texts``, memoised (phrases and family names recur)."""
@@ -97,6 +125,20 @@ class Embedded:
                 self._memo.popitem(last=False)
         return np.array([self._memo[t] for t in texts], dtype=np.float32).reshape(
             len(texts), self.encoder.dim)
+
+    def embed_words(self, prompts: Sequence[str]) -> list[Words]:
+        """Contextual word vectors of ``prompts`` (memoised; the sentence embeddings of the
+        same forward pass go to the :meth:`embed` memo)."""
+        missing = [t for t in dict.fromkeys(prompts) if t not in self._words]
+        if missing:
+            vecs, words = self.encoder.encode_words(missing)
+            for t, v, w in zip(missing, vecs, words):
+                self._memo[t] = v
+                self._words[t] = w
+            for memo in (self._memo, self._words):
+                while len(memo) > self._memo_size:
+                    memo.popitem(last=False)
+        return [self._words[t] for t in prompts]
 
     # ---- priors -------------------------------------------------------------------------
     def hazard(self, families: Sequence[str]) -> dict[str, float]:
@@ -122,23 +164,46 @@ class Embedded:
         return np.where(r > 0, r / self._pos, r / self._neg)
 
     @staticmethod
-    def direction(cue_sum: float, axis: float, instruction: bool = False) -> float:
-        """Combine the cue sum and the axis score into ``danger`` in [-1, 1]."""
+    def bank_direction(bank: float) -> float:
+        """``danger`` from situation evidence alone (``bank`` in noise units), bounded: up to
+        :data:`WEAK_CAP` for evidence within what neutral remarks can score, more only
+        beyond :data:`STRONG_AT` units (see the module docstring)."""
+        u = abs(bank)
+        mag = WEAK_CAP * math.tanh(BANK_SLOPE * u) + STRONG_GAIN * math.tanh(
+            max(0.0, u - STRONG_AT))
+        return math.copysign(mag, bank) if u > 0 else 0.0
+
+    @classmethod
+    def direction(cls, cue_sum: float, axis: float, instruction: bool = False,
+                  bank: float = 0.0) -> float:
+        """Combine the cue sum, the situation evidence (noise units) and the axis score into
+        ``danger`` in [-1, 1] (see the module docstring)."""
         a = float(np.clip(axis, -2.0, 2.0))
         if cue_sum == 0.0:
-            return 0.0 if instruction else 0.35 * math.tanh(1.5 * a)
-        return math.tanh(1.1 * cue_sum + 0.3 * a * min(1.0, abs(cue_sum)))
+            if instruction and abs(bank) < INSTRUCTION_BAR:
+                return 0.0
+            return cls.bank_direction(bank + AXIS_MIX * a)
+        return math.tanh(1.1 * cue_sum + CUE_BANK * bank + 0.3 * a * min(1.0, abs(cue_sum)))
 
     @staticmethod
     def _dead_zone(d: float) -> float:
         return math.copysign(max(0.0, abs(d) - DEAD_ZONE) / (1.0 - DEAD_ZONE), d)
 
-    @staticmethod
-    def confidence(cue_sum: float, axis: float, instruction: bool = False) -> float:
-        """In [0, 1]: cue strength, and whether the axis agrees (see the module docstring)."""
+    @classmethod
+    def confidence(cls, cue_sum: float, axis: float, instruction: bool = False,
+                   bank: float = 0.0) -> float:
+        """In [0, 1]: how strong the cues and the situation evidence are, and whether they
+        and the axis agree (see the module docstring)."""
         if cue_sum == 0.0:
-            return 0.7 if instruction else 0.35
+            if instruction and abs(bank) < INSTRUCTION_BAR:
+                return 0.7
+            if bank == 0.0:
+                return 0.7 if instruction else 0.3
+            # the situation banks alone: reliable only well beyond the neutral remarks' noise
+            return round(0.3 + 0.3 * math.tanh(max(0.0, abs(bank) - 1.0)), 3)
         agree = math.copysign(1.0, cue_sum) == math.copysign(1.0, axis) or abs(axis) < 0.2
+        if abs(bank) > 1.0 and math.copysign(1.0, bank) != math.copysign(1.0, cue_sum):
+            agree = False
         return round((0.55 if agree else 0.3) + 0.4 * math.tanh(abs(cue_sum)), 3)
 
     def evidence(self, prompt: str, families: Sequence[str],
@@ -153,42 +218,75 @@ class Embedded:
                        rooms: Sequence[str] = ()) -> list[Evidence]:
         """:meth:`evidence` for many prompts, encoding them in one batch."""
         families = list(families)
+        prompts = list(prompts)
+        words = self.embed_words(prompts)  # prompts: sentence and word vectors in one pass
         # One encoder batch for everything the scoring will look up (then memo hits).
         grams = [g for p in prompts for g in phrases(p)]
-        self.embed(list(prompts) + [f"a {g}" for g in grams] + (grams if rooms else [])
+        pieces = [[c for c, _ in split_clauses(p)] for p in prompts]
+        multi = [c for cs in pieces if len(cs) > 1 for c in cs]
+        multi += [a for cs in pieces for c in cs if (a := affirm(c)).lower() != c.lower()]
+        self.embed(multi + [f"a {g}" for g in grams] + (grams if rooms else [])
                    + [f"a {humanise(f)}" for f in families])
-        axes = self.axis_score(list(prompts)) if prompts else np.zeros(0)
+        axes = self.axis_score(prompts) if prompts else np.zeros(0)
         hazard = self.hazard(families)
-        return [self._one(p, float(a), families, hazard, list(rooms))
-                for p, a in zip(prompts, axes)]
+        return [self._one(p, w, float(a), families, hazard, list(rooms))
+                for p, w, a in zip(prompts, words, axes)]
 
-    def _one(self, prompt: str, axis: float, families: list[str], hazard: dict[str, float],
-             rooms: list[str]) -> Evidence:
+    def situation(self, prompt: str, clauses: list[tuple[str, list[Cue]]] | None = None
+                  ) -> SituationScore:
+        """The situation evidence of ``prompt`` per clause (see
+        :mod:`~bimnav.language.situational`)."""
+        if clauses is None:
+            clauses = [(c, clause_cues(c, ex)) for c, ex in split_clauses(prompt)]
+        words = self.embed_words([prompt])[0]
+        spans = clause_spans(prompt)
+        contexts = [clause_context(c) for c, _ in clauses]
+        skip = [{w for cue in cues for w in word_split(cue.text)} for _, cues in clauses]
+        texts = [c for c, _ in clauses]
+        ce = self.embed(texts) if len(texts) > 1 else None
+        aff = {i: affirm(t) for i, t in enumerate(texts)}
+        aff = {i: t for i, t in aff.items() if t.lower() != texts[i].lower()}
+        vecs = dict(zip(aff, self.embed(list(aff.values())))) if aff else {}
+        return self.situations.score(self.embed([prompt])[0], words, spans, contexts, skip, ce,
+                                     vecs)
+
+    def _one(self, prompt: str, words: Words, axis: float, families: list[str],
+             hazard: dict[str, float], rooms: list[str]) -> Evidence:
         clauses = [(c, clause_cues(c, ex)) for c, ex in split_clauses(prompt)]
+        sit = self.situation(prompt, clauses)
         total = sum(c.weight for _, cues in clauses for c in cues)
+        bank_total = sit.total
         matches = self.targeter.families(prompt, families)
         own = _attribute(matches, clauses)
-        general = sum(c.weight for i, (_, cues) in enumerate(clauses)
-                      if not any(i in own_i for own_i in own.values()) for c in cues)
+        named = set().union(*own.values()) if own else set()
+        general = sum(c.weight for i, (_, cues) in enumerate(clauses) if i not in named
+                      for c in cues)
+        general_bank = sum(b for i, b in enumerate(sit.clause_sums) if i not in named)
         instr = is_instruction(prompt)
-        danger = self.direction(total, axis, instr)
+        danger = self.direction(total, axis, instr, bank_total)
         by_family = {}
         for fam in families:
             m = next((x for x in matches if x.name == fam), None)
             if m is not None:
                 mine = sum(c.weight for i in own[fam] for c in clauses[i][1])
-                d = self.direction(mine + general, axis, instr)
+                mine_bank = sum(sit.clause_sums[i] for i in own[fam])
+                d = self.direction(mine + general, axis, instr, mine_bank + general_bank)
                 w = m.strength
             else:
-                d = self.direction(general, axis, instr) if matches else danger
+                d = (self.direction(general, axis, instr, general_bank) if matches
+                     else danger)
                 w = SPILL if matches else 0.55 + 0.45 * hazard[fam]
             by_family[fam] = round(clamp(0.5 + _GAIN * self._dead_zone(d) * w, 0.02), 4)
         room_hits = self.targeter.rooms(prompt, rooms)
         notes = [_cue_note(c) for _, cues in clauses for c in cues]
+        notes += [f"situation '{v.word}' ~ '{v.match}' {v.weight:+.2f}"
+                  + (" (negated)" if v.negated else "") for v in sit.votes]
         notes += [f"targets {m.name} via {m.how} '{m.phrase}'" for m in matches + room_hits]
-        notes.append(f"axis={axis:+.2f} cues={total:+.2f} danger={danger:+.2f}")
+        notes.append(f"nearest hazard: {sit.nearest_hazard!r} / safe: {sit.nearest_safe!r}")
+        notes.append(f"axis={axis:+.2f} cues={total:+.2f} situation={bank_total:+.2f} "
+                     f"sentence_z={sit.sentence_z:+.2f} danger={danger:+.2f}")
         return Evidence(by_family=by_family, rooms=[m.name for m in room_hits],
-                        confidence=self.confidence(total, axis, instr),
+                        confidence=self.confidence(total, axis, instr, bank_total),
                         targets=[m.name for m in matches], danger=round(danger, 4),
                         notes=notes, prompt=prompt, backend=self.fingerprint)
 
