@@ -62,7 +62,8 @@ pub(crate) struct Scratch {
     xs: Vec<f64>,
     xs_for: Option<(f64, f64, usize)>,
     d2: Vec<f64>,
-    odd: Vec<f64>,
+    /// Inside parity per cell (crossings mod 2).
+    parity: Vec<u64>,
     /// The distances of the last row computed.
     pub(crate) d: Vec<f64>,
 }
@@ -85,13 +86,13 @@ fn min(a: f64, b: f64) -> f64 {
 }
 
 /// One edge over a row at height `y`: update the squared distances `d2` and the inside
-/// parities `odd` of the points `(xs[k], y)`.
+/// parities `parity` (crossings mod 2) of the points `(xs[k], y)`.
 ///
 /// The parity uses parry's `point_in_poly2d` crossing rule with the same operations; the
 /// squared distance to the edge interior is `perp² / |d|²`, so a point exactly on an
 /// axis-aligned edge gets exactly 0. Selects, not branches, so that the loop vectorises.
 #[inline(always)]
-fn edge_pass(e: &Edge, y: f64, xs: &[f64], d2: &mut [f64], odd: &mut [f64]) {
+fn edge_pass(e: &Edge, y: f64, xs: &[f64], d2: &mut [f64], parity: &mut [u64]) {
     let Edge { ax, ay, bx, by, dx, dy, len2, inv_len2 } = *e;
     let wy = y - ay;
     let (c1, c2, wy2) = (wy * dx, wy * dy, wy * wy);
@@ -123,11 +124,12 @@ fn edge_pass(e: &Edge, y: f64, xs: &[f64], d2: &mut [f64], odd: &mut [f64]) {
             *m = min(*m, dist(x).0);
         }
     } else {
-        for ((m, o), &x) in d2.iter_mut().zip(odd.iter_mut()).zip(xs) {
+        for ((m, o), &x) in d2.iter_mut().zip(parity.iter_mut()).zip(xs) {
             let (v, perp) = dist(x);
             *m = min(*m, v);
             let flip = if sign < 0.0 { perp < 0.0 } else { perp > 0.0 };
-            *o = if flip { 1.0 - *o } else { *o };
+            // An xor, not `if flip { *o = .. }`: LLVM makes that a masked store, slow on AMD.
+            *o ^= u64::from(flip);
         }
     }
 }
@@ -195,11 +197,11 @@ impl Prepared {
             match part {
                 Part::Rect(b) => best = best.min(rect_distance(b, x, y)),
                 Part::Poly(edges) => {
-                    let (mut d2, mut odd) = ([f64::INFINITY], [0.0]);
+                    let (mut d2, mut parity) = ([f64::INFINITY], [0u64]);
                     for e in edges {
-                        edge_pass(e, y, &[x], &mut d2, &mut odd);
+                        edge_pass(e, y, &[x], &mut d2, &mut parity);
                     }
-                    best = best.min(if odd[0] != 0.0 { 0.0 } else { d2[0].sqrt() });
+                    best = best.min(if parity[0] & 1 == 1 { 0.0 } else { d2[0].sqrt() });
                 }
             }
         }
@@ -234,14 +236,14 @@ impl Prepared {
                 Part::Poly(edges) => {
                     s.d2.clear();
                     s.d2.resize(n, f64::INFINITY);
-                    s.odd.clear();
-                    s.odd.resize(n, 0.0);
+                    s.parity.clear();
+                    s.parity.resize(n, 0);
                     for e in edges {
-                        edge_pass(e, y, xs, &mut s.d2, &mut s.odd);
+                        edge_pass(e, y, xs, &mut s.d2, &mut s.parity);
                     }
-                    for ((d, &d2), &odd) in s.d.iter_mut().zip(&s.d2).zip(&s.odd) {
+                    for ((d, &d2), &parity) in s.d.iter_mut().zip(&s.d2).zip(&s.parity) {
                         let root = d2.sqrt();
-                        *d = min(*d, if odd != 0.0 { 0.0 } else { root });
+                        *d = min(*d, if parity & 1 == 1 { 0.0 } else { root });
                     }
                 }
             }

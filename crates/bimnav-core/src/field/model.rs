@@ -123,10 +123,10 @@ impl Cached {
             }
         } else {
             let d = &self.dist[vals];
+            // An unconditional store of a select: a conditional one becomes a (slow) masked
+            // store on AMD CPUs.
             for ((o, &e), &d) in out.iter_mut().zip(e).zip(d) {
-                if d < d_max {
-                    *o += w * e;
-                }
+                *o += if d < d_max { w * e } else { 0.0 };
             }
         }
     }
