@@ -696,6 +696,17 @@ def machine() -> dict[str, Any]:
             info[mod] = metadata.version(mod)
         except metadata.PackageNotFoundError:
             info[mod] = None
+    try:
+        from bimnav import _bimnav
+
+        so = _bimnav.__file__
+        info["native_module_built_utc"] = _dt.datetime.fromtimestamp(os.path.getmtime(so), _dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    except (ImportError, AttributeError, OSError):
+        pass
+    try:
+        info["git_head"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=HERE, capture_output=True, text=True, timeout=10).stdout.strip() or None
+    except (OSError, subprocess.SubprocessError):
+        info["git_head"] = None
     info["date_utc"] = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     return info
 
@@ -759,7 +770,7 @@ def main(argv: list[str] | None = None) -> int:
     info["wall_s"] = round(time.perf_counter() - t_start, 1)
     head = (f"Machine: {info.get('cpu', '?')}, nproc {info['nproc']}, {info.get('ram_gb', '?')} GB RAM; Python {info['python']}, "
             f"numpy {info['numpy']}, scipy {info['scipy']}, shapely {info['shapely']}, pyastar2d {info['pyastar2d']}, networkx {info['networkx']}, "
-            f"bimnav {info['bimnav']}. Date: {info['date_utc']}. Load average at start {tuple(round(x, 2) for x in info.get('loadavg_start', ()))}, "
+            f"bimnav {info['bimnav']} (git {info.get('git_head')}, native module built {info.get('native_module_built_utc', '?')}). Date: {info['date_utc']}. Load average at start {tuple(round(x, 2) for x in info.get('loadavg_start', ()))}, "
             f"at end {tuple(round(x, 2) for x in info['loadavg_end'])}; wall time {info['wall_s']} s.\n")
     text = head + "\n" + "\n".join(sections)
     print(text)
