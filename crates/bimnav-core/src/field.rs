@@ -155,6 +155,30 @@ mod tests {
         }
     }
 
+    /// The generic and the AVX2 compilations agree bit for bit (other tests running at the
+    /// same time may take the generic path meanwhile, which is harmless by this very test).
+    #[test]
+    fn generic_and_avx2_paths_agree() {
+        use std::sync::atomic::Ordering;
+        let g = Grid::new([-1.0, -2.0], 0.07, 40, 50).unwrap_or_else(|e| panic!("{e}"));
+        let tri = Footprint::new(&[vec![[0.2, -0.4], [1.5, 0.4], [0.2, 1.1]], vec![[1.0, -1.0], [1.3, -1.0], [1.3, -0.5], [1.0, -0.5]]], 1)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let fps = vec![square(-0.5, -1.5, 0.8), tri];
+        let run = || {
+            let f = potential(&g, &fps, &[1.0, 2.0], &[1.2, 0.9], 0.4).unwrap_or_else(|e| panic!("{e}"));
+            let m = FieldModel::new(&g, &fps, &[0, 1], 2, 1.2, 0.4).unwrap_or_else(|e| panic!("{e}"));
+            let e = m.evaluate(&[1.0, 2.0], &[1.2, 0.9]).unwrap_or_else(|e| panic!("{e}"));
+            let o = crate::occupancy::occupancy(&g, &fps, 0.1).unwrap_or_else(|e| panic!("{e}"));
+            (f, e, o)
+        };
+        let fast = run();
+        bands::FORCE_GENERIC.store(true, Ordering::Relaxed);
+        let generic = run();
+        bands::FORCE_GENERIC.store(false, Ordering::Relaxed);
+        assert_eq!(fast, generic);
+        assert_eq!(fast.0, fast.1);
+    }
+
     #[test]
     fn validates_arguments() {
         let g = Grid::new([0.0, 0.0], 0.1, 10, 10).unwrap_or_else(|e| panic!("{e}"));

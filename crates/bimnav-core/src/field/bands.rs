@@ -9,6 +9,21 @@ use super::kernel::{Scratch, Window};
 use crate::grid::Grid;
 use rayon::prelude::*;
 
+/// Tests set this to check the generic compilation against the AVX2 one.
+#[cfg(test)]
+pub(crate) static FORCE_GENERIC: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether to run the AVX2 compilation.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn use_avx2() -> bool {
+    #[cfg(test)]
+    if FORCE_GENERIC.load(std::sync::atomic::Ordering::Relaxed) {
+        return false;
+    }
+    std::arch::is_x86_feature_detected!("avx2")
+}
+
 /// Rows per band: at least eight bands per thread, and at most 16 rows so that a band of
 /// a wide grid stays in cache while its objects are added.
 fn band_rows(ny: usize) -> usize {
@@ -42,7 +57,7 @@ where
     let (nx, n) = (grid.nx, grid.len());
     let rows = band_rows(grid.ny);
     #[cfg(target_arch = "x86_64")]
-    let avx2 = std::arch::is_x86_feature_detected!("avx2");
+    let avx2 = use_avx2();
     let mut out: Vec<T> = Vec::with_capacity(n);
     out.spare_capacity_mut()[..n].par_chunks_mut(rows * nx).enumerate().for_each(|(b, band)| {
         for v in band.iter_mut() {
@@ -76,7 +91,7 @@ pub(crate) trait Job {
 /// Run `job`, in its AVX2 compilation when the CPU has AVX2 (same results bit for bit).
 pub(crate) fn run_job<J: Job>(job: &J) -> J::Out {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
+    if use_avx2() {
         // SAFETY: the CPU supports AVX2, checked just above.
         return unsafe { job_avx2(job) };
     }
