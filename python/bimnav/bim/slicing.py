@@ -30,7 +30,6 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 import shapely
-import trimesh
 from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
@@ -172,6 +171,8 @@ def projection(vertices: np.ndarray, faces: np.ndarray) -> BaseGeometry:
 
 def band_projection(vertices: np.ndarray, faces: np.ndarray, z0: float, z1: float) -> BaseGeometry:
     """Plan projection of the part of the mesh with ``z0 <= z <= z1`` (see the module docs)."""
+    import trimesh  # only the band method needs it; scene JSON loads without
+
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     if len(f) == 0 or v[:, 2].max() < z0 or v[:, 2].min() > z1:
