@@ -90,6 +90,7 @@ pub(crate) fn best_first<C: EdgeCost, H: Heuristic>(
     let pgoal = t.pid(goal.0 as u32, goal.1 as u32);
     let mut g_goal = f64::INFINITY;
     let mut expansions: u64 = 0;
+    let limit = if max_expansions == 0 { u64::MAX } else { max_expansions };
 
     while let Some(e) = open.pop() {
         let p = e.id() as usize;
@@ -100,7 +101,7 @@ pub(crate) fn best_first<C: EdgeCost, H: Heuristic>(
         if g_goal <= e.key() {
             return t.path(nx, start, goal, &moves, cost, vec![expansions]);
         }
-        if max_expansions > 0 && expansions >= max_expansions {
+        if expansions >= limit {
             return Err(Error::ExpansionLimit { limit: max_expansions });
         }
         if cancelled(cancel, expansions) {

@@ -122,6 +122,7 @@ fn smha<C: EdgeCost>(
     let pgoal = t.pid(goal.0 as u32, goal.1 as u32);
     let mut g_goal = f64::INFINITY;
     let mut round = 1;
+    let limit = if max == 0 { u64::MAX } else { max };
     // Cells flagged OPEN0, and the anchor size at which its stale entries are dropped
     // in one linear pass (cells expanded by inadmissible queues leave them behind).
     let mut live0: usize = 1;
@@ -168,7 +169,7 @@ fn smha<C: EdgeCost>(
         if g_goal <= open[q].min_key() {
             return t.path(nx, start, goal, &moves, cost, counts);
         }
-        if max > 0 && total >= max {
+        if total >= limit {
             return Err(Error::ExpansionLimit { limit: max });
         }
         if cancelled(cancel, total) {

@@ -18,12 +18,10 @@ pub(crate) fn grid_array(grid: &Grid, name: &str, a: &[f64]) -> Result<()> {
     if a.len() != grid.len() {
         return Err(shape(name, a.len(), grid));
     }
-    const CHUNK: usize = 512;
-    let ok = |x: f64| (0.0..f64::INFINITY).contains(&x); // false for NaN and inf
+    const CHUNK: usize = 1024;
+    let ok = |x: f64| (x >= 0.0) & (x < f64::INFINITY); // false for NaN and inf
     for (c, chunk) in a.chunks(CHUNK).enumerate() {
-        // Branch-free count so that the common (all valid) case vectorises.
-        let bad = chunk.iter().filter(|&&x| !ok(x)).count();
-        if bad > 0 {
+        if !all_valid(chunk) {
             if let Some(k) = chunk.iter().position(|&x| !ok(x)) {
                 let idx = c * CHUNK + k;
                 let (i, j) = grid.cell(idx);
@@ -35,6 +33,22 @@ pub(crate) fn grid_array(grid: &Grid, name: &str, a: &[f64]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// True when every value is finite and >= 0. Four independent lanes of arithmetic the
+/// compiler vectorises: `x·0` is 0 for a finite `x` and NaN for inf or NaN, so the lane
+/// sums stay 0 only when all are finite; the lane minima catch negative values.
+fn all_valid(a: &[f64]) -> bool {
+    let (mut zero, mut lo) = ([0.0f64; 4], [0.0f64; 4]);
+    let mut quads = a.chunks_exact(4);
+    for q in &mut quads {
+        for k in 0..4 {
+            zero[k] += q[k] * 0.0;
+            lo[k] = if q[k] < lo[k] { q[k] } else { lo[k] };
+        }
+    }
+    let tail = quads.remainder().iter().all(|&x| (x >= 0.0) & (x < f64::INFINITY));
+    tail && zero.iter().all(|&z| z == 0.0) && lo.iter().all(|&l| l >= 0.0)
 }
 
 /// `gamma` finite and >= 0.
@@ -149,6 +163,17 @@ mod tests {
         assert_eq!(grid_array(&g, "field", &a), Ok(()));
         a[5] = f64::INFINITY;
         assert!(grid_array(&g, "field", &a).is_err());
+        a[5] = 1.0;
+        a[2099] = -1e-300; // in the last, partial chunk's tail
+        assert!(grid_array(&g, "field", &a).is_err());
+        for bad in [f64::NAN, f64::NEG_INFINITY, -2.0, f64::INFINITY] {
+            for k in 0..9 {
+                let mut v = vec![3.0; 9];
+                v[k] = bad;
+                assert!(!all_valid(&v), "{bad} at {k}");
+            }
+        }
+        assert!(all_valid(&[0.0, -0.0, f64::MAX, 1e-310, 5.0]));
         assert!(matches!(grid_array(&g, "x", &a[1..]), Err(Error::ShapeMismatch { .. })));
     }
 
