@@ -89,6 +89,11 @@ def footprint_rings(geom: BaseGeometry | None, min_area: float = MIN_AREA) -> tu
     """
     if geom is None or geom.is_empty:
         return [], False
+    with np.errstate(divide="ignore", invalid="ignore"):  # GEOS on degenerate input warns via numpy
+        return _repair(geom, min_area)
+
+
+def _repair(geom: BaseGeometry, min_area: float) -> tuple[list[np.ndarray], bool]:
     repaired = False
     if not geom.is_valid:
         # Part by part: GEOS refuses to make a collection valid when its parts would mix dimensions.
