@@ -6,9 +6,15 @@
 //! the cell id the open lists carry (a `u32`).
 //!
 //! Per cell, one byte of flags (with the parent direction in its top three bits) and
-//! one `f64` cost-from-start `g`, valid once the `SEEN` flag is set. The `g` array is
-//! zero-initialised, which the allocator serves with untouched zero pages: a search that
-//! explores a small part of a huge grid pays only for the pages it touches.
+//! one `f64` cost-from-start `g`, read only once the `SEEN` flag is set.
+//!
+//! Because `g` is never read before it is written, its contents at the start of a search
+//! do not matter. Each thread therefore keeps the buffers of its last search (up to
+//! [`SPARE_MAX_CELLS`] cells) and the next search reuses them: `g` is neither allocated
+//! nor cleared again, and only the flag bytes are rewritten from `blocked`. A short
+//! search on a large grid then costs little more than that one pass over `blocked`.
+
+use std::cell::RefCell;
 
 use super::cost::EdgeCost;
 use super::moves::{Moves, DI, DJ};
@@ -30,6 +36,21 @@ pub(crate) const CLOSED_INAD: u8 = 16;
 pub(crate) const PARENT_SHIFT: u32 = 5;
 /// The flag bits, below the parent direction.
 pub(crate) const FLAGS: u8 = (1 << PARENT_SHIFT) - 1;
+
+/// Largest table (padded cells) whose buffers a thread keeps for its next search:
+/// 4 Mi cells, 36 MiB.
+pub(crate) const SPARE_MAX_CELLS: usize = 1 << 22;
+
+/// Buffers of the last search on this thread, for reuse.
+#[derive(Debug, Default)]
+struct Spare {
+    state: Vec<u8>,
+    g: Vec<f64>,
+}
+
+thread_local! {
+    static SPARE: RefCell<Spare> = RefCell::new(Spare::default());
+}
 
 /// Bytes the table needs per grid cell (flags + `g`), before padding.
 pub(crate) const TABLE_BYTES_PER_CELL: u128 = 1 + 8;
@@ -62,14 +83,22 @@ impl SearchTable {
             let bytes = cells as u128 * TABLE_BYTES_PER_CELL;
             return Err(Error::GridTooLarge { ny, nx, bytes, limit: u32::MAX as u128 * TABLE_BYTES_PER_CELL });
         }
-        let mut state = vec![BLOCKED; cells];
+        let spare = SPARE
+            .try_with(|s| s.try_borrow_mut().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default())
+            .unwrap_or_default();
+        let (mut state, mut g) = (spare.state, spare.g);
+        state.clear();
+        state.resize(cells, BLOCKED);
         for (i, row) in blocked.chunks_exact(nx).enumerate() {
             let at = (i + 1) * width + 1;
             for (dst, &b) in state[at..at + nx].iter_mut().zip(row) {
                 *dst = b as u8; // == BLOCKED when blocked
             }
         }
-        Ok(SearchTable { width, state, g: vec![0.0; cells] })
+        if g.len() < cells {
+            g = vec![0.0; cells]; // contents are never read before written
+        }
+        Ok(SearchTable { width, state, g })
     }
 
     /// Padded flat index (the cell id) of grid cell `(i, j)`.
@@ -170,6 +199,20 @@ impl SearchTable {
     }
 }
 
+impl Drop for SearchTable {
+    /// Hand the buffers to this thread's next search, unless they are too large to keep.
+    fn drop(&mut self) {
+        if self.g.len() <= SPARE_MAX_CELLS {
+            let (state, g) = (std::mem::take(&mut self.state), std::mem::take(&mut self.g));
+            let _ = SPARE.try_with(|s| {
+                if let Ok(mut s) = s.try_borrow_mut() {
+                    *s = Spare { state, g };
+                }
+            });
+        }
+    }
+}
+
 /// The answer when start and goal coincide: one cell, cost 0.
 pub(crate) fn trivial(start: (usize, usize), queues: usize) -> PathResult {
     PathResult { cells: vec![start], cost: 0.0, length: 0.0, expansions: vec![0; queues] }
@@ -195,6 +238,23 @@ mod tests {
         assert_eq!(t.free_bits(t.pid(0, 0)), 0b0001_0010);
         // from (1,1): E, W, S(0,1 blocked) -> E,W free; S blocked; SW (0,0) free, SE (0,2) free
         assert_eq!(t.free_bits(t.pid(1, 1)), 0b1100_0101);
+    }
+
+    #[test]
+    fn buffers_are_reused_without_stale_flags() {
+        let g = Grid::new([0.0, 0.0], 1.0, 3, 3).unwrap_or_else(|e| panic!("{e}"));
+        let mut t = SearchTable::new(&g, &[false; 9], 1).unwrap_or_else(|e| panic!("{e}"));
+        let q = t.pid(1, 1);
+        t.reach(q, 0, 7.0, 3);
+        t.state[q] |= CLOSED;
+        drop(t);
+        // Same thread, smaller grid: flags come only from `blocked`, nothing is SEEN.
+        let g2 = Grid::new([0.0, 0.0], 1.0, 2, 2).unwrap_or_else(|e| panic!("{e}"));
+        let t = SearchTable::new(&g2, &[false, true, false, false], 1).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(t.state.len(), 16);
+        assert!(t.state.iter().all(|&s| s == 0 || s == BLOCKED));
+        assert_eq!(t.state[t.pid(0, 1)], BLOCKED);
+        assert!(t.improves(t.pid(1, 1), t.state[t.pid(1, 1)], 1e300));
     }
 
     #[test]
