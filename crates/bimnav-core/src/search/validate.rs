@@ -19,7 +19,7 @@ pub(crate) fn grid_array(grid: &Grid, name: &str, a: &[f64]) -> Result<()> {
         return Err(shape(name, a.len(), grid));
     }
     const CHUNK: usize = 1024;
-    let ok = |x: f64| (x >= 0.0) & (x < f64::INFINITY); // false for NaN and inf
+    let ok = |x: f64| (0.0..f64::INFINITY).contains(&x); // false for NaN and inf
     for (c, chunk) in a.chunks(CHUNK).enumerate() {
         if !all_valid(chunk) {
             if let Some(k) = chunk.iter().position(|&x| !ok(x)) {
@@ -47,7 +47,7 @@ fn all_valid(a: &[f64]) -> bool {
             lo[k] = if q[k] < lo[k] { q[k] } else { lo[k] };
         }
     }
-    let tail = quads.remainder().iter().all(|&x| (x >= 0.0) & (x < f64::INFINITY));
+    let tail = quads.remainder().iter().all(|x| (0.0..f64::INFINITY).contains(x));
     tail && zero.iter().all(|&z| z == 0.0) && lo.iter().all(|&l| l >= 0.0)
 }
 
