@@ -15,7 +15,7 @@ import pytest
 import bimnav
 from bimnav.fusion import Belief
 from bimnav.language import ModelNotInstalledError, get_backend
-from bimnav.language import anchors
+from bimnav.language import anchors, situations
 from bimnav.language.encoder import INSTALL_HINT, erf_numpy, model_dir
 
 HERE = Path(__file__).parent
@@ -166,15 +166,35 @@ def test_confidence_and_low_confidence_flag(backend):
     assert all(abs(v - 0.5) < 0.1 for v in injected.by_family.values())
 
 
-def test_anchors_contain_no_evaluation_prompt():
+def reference_texts() -> list[str]:
+    """Every anchor and bank sentence the embedded scorer compares prompts with."""
     texts = [t for pair in anchors.POLARITY_PAIRS for t in pair]
     texts += anchors.NEUTRAL_INSTRUCTIONS + anchors.HAZARD_DESCRIPTIONS + anchors.STATIC_DESCRIPTIONS
-    evaluation = [r["prompt"] for r in load(HERE / "data" / "prompts_heldout.jsonl")]
+    return texts + situations.hazard_texts() + situations.safe_texts() + situations.NEUTRAL_REMARKS
+
+
+def evaluation_prompts(blind: bool = False) -> list[str]:
+    names = ["prompts_heldout.jsonl", "prompts_fresh.jsonl", "prompts_dev_extra.jsonl"]
+    if blind:
+        names.append("prompts_blind.jsonl")
+    out = [r["prompt"] for n in names if (HERE / "data" / n).exists()
+           for r in load(HERE / "data" / n)]
     for name in ("prompts_dev.jsonl", "prompts_paraphrase_dev.jsonl"):
         if (SHARED / name).exists():
-            evaluation += [r["prompt"] for r in load(SHARED / name)]
-    low = {t.lower().rstrip(".") for t in texts}
-    assert not low & {p.lower().rstrip(".") for p in evaluation}
+            out += [r["prompt"] for r in load(SHARED / name)]
+    return out
+
+
+def test_anchors_contain_no_evaluation_prompt():
+    low = {t.lower().rstrip(".") for t in reference_texts()}
+    assert not low & {p.lower().rstrip(".") for p in evaluation_prompts(blind=True)}
+
+
+def test_banks_hold_no_close_rewording_of_an_evaluation_prompt(backend):
+    """No bank or anchor sentence may sit near an evaluation prompt (cosine < 0.8; the
+    nearest pair when this was written was 0.79, a tuning prompt of prompts_dev_extra)."""
+    sim = backend.embed(evaluation_prompts()) @ backend.embed(reference_texts()).T
+    assert sim.max() < 0.8
 
 
 def test_fingerprint_and_batch(backend):
@@ -184,12 +204,83 @@ def test_fingerprint_and_batch(backend):
 
 
 def test_fresh_prompts_written_after_the_lexicon(backend):
-    """prompts_fresh.jsonl was written after the cue lexicon, with no tuning on it except the
-    statement rule (see docs/language.md): the bar is lower, and confident answers must be right."""
+    """prompts_fresh.jsonl was written after the cue lexicon and then used for tuning the
+    situation scorer (see docs/language.md): 23/25 when written; confident answers must be
+    right."""
     data = load(HERE / "data" / "prompts_fresh.jsonl")
-    assert accuracy(backend, data) >= 0.6
+    assert accuracy(backend, data) >= 0.84
     for rec in (r for r in data if r["direction"] in (1, -1)):
         ev = backend.evidence(rec["prompt"], FAMILIES)
         if not ev.low_confidence:
             assert sign_ok(backend, rec), rec["prompt"]
     assert neutral_movement(backend, data) < 0.1
+
+
+def test_extra_tuning_prompts(backend):
+    """prompts_dev_extra.jsonl: 75 polar prompts that carry danger mostly through world
+    knowledge, written before the situation banks and then tuned on (64/75 when written)."""
+    data = load(HERE / "data" / "prompts_dev_extra.jsonl")
+    assert accuracy(backend, data) >= 0.80
+    assert neutral_movement(backend, data) < 0.1
+
+
+BLIND = HERE / "data" / "prompts_blind.jsonl"
+#: Measured once, after all tuning (docs/language.md): the bar is that figure less a margin.
+BLIND_BAR = None
+
+
+def test_blind_prompts(backend):
+    """prompts_blind.jsonl was written by another engineer without seeing the scorer, and
+    evaluated once after tuning had finished."""
+    if not BLIND.exists() or BLIND_BAR is None:
+        pytest.skip("no blind prompt set (or no measured bar) yet")
+    data = load(BLIND)
+    assert accuracy(backend, data) >= BLIND_BAR
+    assert neutral_movement(backend, data) < 0.1
+
+
+def test_world_knowledge_statements(backend):
+    """Statements with no danger or safety word: the situation banks give their direction,
+    weakly and flagged low-confidence; negation flips it; instructions stay exactly neutral."""
+    def value(text: str) -> float:
+        ev = backend.evidence(text, FAMILIES)
+        return float(np.mean(list(ev.by_family.values())))
+
+    for text in ("A pallet is hanging over the path", "The bulbs in the stairwell have all blown"):
+        assert value(text) > 0.5, text
+        assert backend.evidence(text, FAMILIES).low_confidence
+    for text in ("The saws have been packed away", "The generator has been turned off at the wall",
+                 "Nobody is cutting anything today"):
+        assert value(text) < 0.5, text
+    assert value("The hole in the slab hasn't been covered") > 0.5
+    for text in ("Note the serial number on the excavator", "Photograph the trench by the gate"):
+        assert set(backend.evidence(text, FAMILIES).by_family.values()) == {0.5}, text
+
+
+def test_situation_evidence_is_explained(backend):
+    ev = backend.evidence("A pallet is hanging over the path", FAMILIES)
+    assert any(n.startswith("situation '") for n in ev.notes)
+    assert any(n.startswith("nearest hazard:") for n in ev.notes)
+    sit = backend.situation("Nobody is cutting anything today")
+    assert any(v.negated for v in sit.votes)
+
+
+def test_encode_words_matches_encode(backend):
+    enc = backend.encoder
+    texts = ["The trench hasn't been fenced, unplugged", "Go", "A forklift is reversing"]
+    sent, words = enc.encode_words(texts)
+    assert np.abs(sent - enc.encode(texts)).max() < 1e-6
+    assert [w.text for w in words] == enc.word_texts(texts)
+    assert words[0].text[:3] == ["the", "trench", "hasn"] and "unplugged" in words[0].text
+    assert all(np.allclose(np.linalg.norm(w.vectors, axis=1), 1.0, atol=1e-5) for w in words)
+
+
+def test_situation_bank_is_cached(backend, tmp_path):
+    from bimnav.language.situational import SituationBank
+
+    first = SituationBank(backend.encoder, cache_dir=str(tmp_path))
+    files = list((tmp_path / "arrays").glob("situations-*.npy"))
+    assert len(files) == 1
+    second = SituationBank(backend.encoder, cache_dir=str(tmp_path))
+    assert second.noise == first.noise > 0
+    assert situations.BANK_VERSION in backend.fingerprint

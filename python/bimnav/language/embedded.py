@@ -7,7 +7,7 @@
 - *situation evidence* ``u`` of :mod:`~bimnav.language.situational`: the prompt's words
   compared with banks of hazardous situations (OSHA's Focus Four and other common causes),
   their safe mirror states and neutral remarks (:mod:`~bimnav.language.situations`), in units
-  of what neutral remarks score (the noise level); it is what carries "A load is swinging over the
+  of what neutral remarks score (the noise level); it is what carries "A pallet is hanging over the
   path" or "The saws have been packed away", which have no danger *word*;
 - *anchor axis* ``A``: the prompt's embedding minus the mean of
   :data:`~bimnav.language.anchors.NEUTRAL_INSTRUCTIONS`, projected on the mean difference of the
