@@ -18,6 +18,13 @@
 //! its smallest key there (its `g` only falls), so an entry at the top is live when:
 //! - in `OPEN_0`, the cell's `OPEN0` flag is set (set on insertion, cleared on expansion);
 //! - in `OPEN_i`, the cell is in neither closed set (it is never re-inserted after).
+//!
+//! Two shortcuts keep the anchor cheap when the inadmissible queues do the work (they
+//! leave a stale anchor entry behind for every cell they expand). The anchor's top is
+//! cleaned only when its key decides the branch: a stale top only lowers the anchor's
+//! min key, so if `OPEN_i` wins against it, it wins against the true minimum too. And
+//! when stale entries outnumber the live cells, the anchor is compacted in one linear
+//! pass instead of popping them one by one. Neither changes which cell is expanded.
 
 use super::astar::cancelled;
 use super::cost::{with_cost, EdgeCost};

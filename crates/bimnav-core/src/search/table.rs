@@ -55,7 +55,7 @@ thread_local! {
 /// Bytes the table needs per grid cell (flags + `g`), before padding.
 pub(crate) const TABLE_BYTES_PER_CELL: u128 = 1 + 8;
 /// Bytes one open-list entry takes; budgeted once per cell and queue.
-pub(crate) const ENTRY_BYTES: u128 = 24;
+pub(crate) const ENTRY_BYTES: u128 = 16;
 
 /// Cells from start to goal, and the direction of the move into each cell after the first.
 pub(crate) type Trace = (Vec<(usize, usize)>, Vec<usize>);
