@@ -36,11 +36,18 @@ def load(path: Path) -> list[dict]:
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
 
+def families_for(data: list[dict]) -> list[str]:
+    """The standard families plus any other family a set names as a target."""
+    extra = [r["target"] for r in data if r.get("target") and r["target"] not in FAMILIES]
+    return FAMILIES + list(dict.fromkeys(extra))
+
+
 def evaluate(backend, data: list[dict]) -> dict:
     polar, misses, low_wrong, low = 0, [], 0, 0
     worst = 0.0
+    fams = families_for(data)
     for rec in data:
-        ev = backend.evidence(rec["prompt"], FAMILIES, rooms=ROOMS)
+        ev = backend.evidence(rec["prompt"], fams, rooms=ROOMS)
         vals = ev.by_family
         v = vals[rec["target"]] if rec.get("target") else float(np.mean(list(vals.values())))
         if rec["direction"] in (1, -1):
@@ -52,7 +59,7 @@ def evaluate(backend, data: list[dict]) -> dict:
                                ev.notes[-1]))
                 low_wrong += ev.low_confidence
         else:
-            b = Belief({f: 0.5 for f in FAMILIES})
+            b = Belief({f: 0.5 for f in fams})
             b.tell(rec["prompt"], backend=backend, authority=5)
             move = max(abs(p - 0.5) for p in b.posterior.values())
             if move > worst:
