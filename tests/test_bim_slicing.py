@@ -137,7 +137,7 @@ def test_any_scribble_repairs_into_rings_the_core_accepts(polys):
 def test_section_of_a_box_is_its_rectangle(dx, dy, dz, z):
     v, f = _mesh(box_mesh((1, 2, 0), (1 + dx, 2 + dy, dz)))
     g = section(v, f, z)
-    if 0 < z < dz:
+    if 1e-9 < z < dz:  # within 1 nm of a face the plane snaps onto it: (bottom, top]
         assert g.area == pytest.approx(dx * dy, rel=1e-9)
-    elif z > dz or z == 0:
+    elif z > dz or z <= 1e-9:
         assert g.is_empty

@@ -84,6 +84,9 @@ class SliceParams:
         return d
 
 
+_COPLANAR_EPS = 1e-9
+
+
 def _segments(vertices: np.ndarray, faces: np.ndarray, z: float) -> np.ndarray:
     """Oriented segments (S, 2, 2) where the triangles cross the plane ``z``; solid on the left."""
     tri = vertices[faces]  # (F, 3, 3)
@@ -132,7 +135,15 @@ def _inside(points: np.ndarray, seg: np.ndarray) -> np.ndarray:
 
 def section(vertices: np.ndarray, faces: np.ndarray, z: float) -> BaseGeometry:
     """Cross-section of a triangle mesh with the plane ``z`` (world metres), as shapely geometry."""
-    seg = _segments(np.asarray(vertices, dtype=np.float64), np.asarray(faces, dtype=np.int64), z)
+    vertices = np.asarray(vertices, dtype=np.float64)
+    # A plane within float noise of vertices (but not through them) cuts the faces lying
+    # there into zero-width slivers. Move it onto them: a vertex on the plane counts as above,
+    # so an element spans (bottom, top] in height, decided to 1 nanometre.
+    if len(vertices):
+        near = np.abs(vertices[:, 2] - z) <= _COPLANAR_EPS
+        if np.any(near):
+            z = float(vertices[near, 2].min())
+    seg = _segments(vertices, np.asarray(faces, dtype=np.int64), z)
     if len(seg) == 0:
         return _EMPTY
     noded = shapely.union_all(shapely.linestrings(seg))
