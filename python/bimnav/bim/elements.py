@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
+import shapely.prepared
 from shapely.geometry import Point
 
 from .errors import BimWarning
