@@ -318,18 +318,9 @@ class Navigator(ObservedObjects):
             path = self.grid.plan(tuple(start), tuple(goal), planner="astar", gamma=0.0, **kwargs)
         else:
             kwargs.update(field=s.field, gamma=p.gamma, cost=p.cost)
-            if planner == "risk":
-                path = self.grid.plan(tuple(start), tuple(goal), planner="astar", **kwargs)
-            else:
-                try:
-                    path = self.grid.plan(tuple(start), tuple(goal), planner="mha", w1=p.w1, w2=p.w2,
-                                          kappa=p.heuristic_weight, **kwargs)
-                except InvalidParamsError as exc:
-                    # Adapter for a core SMHA* bug: when every open list empties (unreachable
-                    # goal) it reports "broken parent chain" instead of NoPath. A* names it.
-                    if "broken parent chain" not in str(exc):
-                        raise
-                    path = self.grid.plan(tuple(start), tuple(goal), planner="astar", **kwargs)
+            if planner == "mha":
+                kwargs.update(w1=p.w1, w2=p.w2, kappa=p.heuristic_weight)
+            path = self.grid.plan(tuple(start), tuple(goal), planner="astar" if planner == "risk" else "mha", **kwargs)
         seconds = time.perf_counter() - t0
         return self._result(path, s, start, goal, planner, seconds)
 
