@@ -224,7 +224,7 @@ class SituationBank:
                 if prohibition:
                     continue
                 if c in negated:
-                    if c in affirmed:  # "the stairs have no handrail": score "... a handrail", flip
+                    if c in affirmed:  # "no guard is fitted": score "some guard ...", flip
                         zf = float(self.sentence_z(affirmed[c][None])[0])
                         sums[c] -= SENTENCE_WEIGHT * zf * hedge
                     continue

@@ -31,6 +31,8 @@ fingerprint.
 
 from __future__ import annotations
 
+from .anchors import NEUTRAL_INSTRUCTIONS
+
 BANK_VERSION = "situations-v1"
 
 #: ``{category: [(hazardous situation, the same subject in a safe state), ...]}``.
@@ -437,15 +439,8 @@ NEUTRAL_REMARKS: list[str] = [
     "The electrician has a day off on Friday.",
     "The lorry brought the steel in the afternoon.",
     "The stairs were built in the spring.",
-    # instructions
-    "Go to the office.",
-    "Take a picture of the ceiling.",
-    "Move to the entrance.",
-    "Deliver the parcel to room 3.",
-    "Inspect the beams.",
-    "Count the boxes.",
-    "Scan the floor plan.",
-    "Return to the base.",
+    # instructions: the first eight plain instructions of the polarity axis's origin, then more
+    *NEUTRAL_INSTRUCTIONS[:8],
     "Wait at the reception.",
     "Check the lights in the hall.",
     "Write down the room numbers.",
