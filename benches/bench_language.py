@@ -10,8 +10,8 @@ Cold start is timed in fresh subprocesses: ``import bimnav.language`` + ``Embedd
 empty cache folder (first run ever: sha256 check of the 91 MB weights, anchor vectors
 encoded) and with a warm one (what every later run pays). Warm figures are medians of
 ``time.perf_counter`` timings after a warm-up. "evidence" is the full per-prompt path: encoder,
-cue rules, targeting against 14 families and 9 rooms. There is no torch here, so no
-sentence-transformers column: the encoder's parity with it is a test, not a benchmark.
+cue rules, situation banks, targeting against 14 families and 9 rooms. There is no torch here,
+so no sentence-transformers column: the encoder's parity with it is a test, not a benchmark.
 """
 
 from __future__ import annotations
@@ -84,7 +84,7 @@ def run(quick: bool) -> list[tuple[str, float, str]]:
     rows: list[tuple[str, float, str]] = []
     with tempfile.TemporaryDirectory() as empty:
         c = cold(empty)
-        rows.append(("cold start, first run (hash check + anchors)", 1000 * c["load"],
+        rows.append(("cold start, first run (hash check + anchors + banks)", 1000 * c["load"],
                      "import + Embedded(), empty cache"))
     warm_dir = tempfile.mkdtemp()
     cold(warm_dir)
@@ -102,8 +102,14 @@ def run(quick: bool) -> list[tuple[str, float, str]]:
     enc = b.encoder
     rows.append(("encoder, 1 short sentence", median_ms(lambda: enc.encode(
         ["watch out for the grinders"]), reps), "tokenise + 6 layers + pool"))
+    rows.append(("encoder with word vectors, 1 sentence", median_ms(lambda: enc.encode_words(
+        ["watch out for the grinders"]), reps), "encode_words: the prompt path"))
     rows.append(("encoder, batch of 20", median_ms(lambda: enc.encode(PROMPTS[:20]), reps),
                  "padded to the longest"))
+    b.evidence(PROMPTS[0], FAMILIES)
+    rows.append(("situation scoring, 1 prompt", median_ms(lambda: b.situation(PROMPTS[0]),
+                                                          reps),
+                 f"word votes against {len(b.situations.hazard_texts)} bank pairs, encoded"))
     i = iter(range(10 ** 9))
     rows.append(("evidence(), per prompt", median_ms(
         lambda: b.evidence(f"{PROMPTS[next(i) % len(PROMPTS)]} {next(i)}", FAMILIES,
