@@ -301,3 +301,17 @@ def test_situation_bank_is_cached(backend, tmp_path):
     second = SituationBank(backend.encoder, cache_dir=str(tmp_path))
     assert second.noise == first.noise > 0
     assert situations.BANK_VERSION in backend.fingerprint
+
+
+def test_issue_examples_target_the_right_family_and_room():
+    """The API examples of the language issue: "watch the grinders" raises Grinder only, and
+    "room A" targets Room A, not its look-alike Room B."""
+    backend = bimnav.language.Embedded()
+    fams = ["Wall", "Chair", "Grinder", "Robot", "Chainsaw"]
+    pri = backend.prior(fams)
+    ev = backend.evidence("watch the grinders", families=fams, current=pri, rooms=["A", "B"])
+    assert ev.by_family["Grinder"] > 0.75 and ev.by_family["Chair"] == 0.5
+    ev = backend.evidence("Be careful in room A, they are grinding", families=fams, current=pri,
+                          rooms=["Room A", "Room B", "Room 12"])
+    assert ev.rooms == ["Room A"]
+    assert ev.by_family["Grinder"] > 0.75

@@ -37,7 +37,7 @@ DANGER: dict[str, float] = {
     "risks": 0.8, "emergency": 0.9, "warning": 0.7, "threat": 0.8, "perilous": 1.0,
     # calls for care
     "careful": 0.9, "carefully": 0.8, "caution": 0.9, "cautious": 0.9, "cautiously": 0.8,
-    "beware": 1.0, "alert": 0.6, "attention": 0.4, "watch out": 1.0, "look out": 1.0,
+    "beware": 1.0, "alert": 0.6, "attention": 0.4, "watch out": 1.0, "look out": 1.0, "watch for": 0.9, "watch the": 0.8,
     "watch your step": 1.0, "mind": 0.6, "keep clear": 0.9, "stay clear": 0.9,
     "stay away": 0.9, "keep away": 0.9, "stay back": 0.8, "keep back": 0.8, "well back": 0.8,
     "keep your distance": 0.9, "keep distance": 0.9, "wide berth": 0.9, "slow down": 0.8,

@@ -156,8 +156,11 @@ class Targeter:
                     [""] + words(prompt) + [""]):
                 out.append(Match(room, name, "name", 1.0))
         named = {m.name for m in out}
+        # Names that differ only by a short code ("Room A" / "Room B", "Bay 2") embed almost
+        # identically: they are matched by name only, never by paraphrase.
+        coded = re.compile(rf"^(?:{_PLACE} )?[a-z0-9]{{1,3}}$|\b[a-z]\b|\d")
         long_rooms = [r for r in rooms if r not in named and len(r.strip()) > 2
-                      and not r.strip().isdigit()]
+                      and not coded.search(" ".join(re.findall(r"[a-z0-9]+", r.lower())))]
         grams = phrases(prompt)
         if long_rooms and grams:
             sim = self.embed(grams) @ self.embed([r.lower() for r in long_rooms]).T
