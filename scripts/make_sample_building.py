@@ -20,9 +20,9 @@ Layout, world metres (x east, y north, z up); the room's inner faces are x = 0..
     y=2.4 |  |Grinder|   |        |  |Chainsaw |                                     |
     y=2.0 |  S . . . . . . . . . . . . . . . . . . G        S = start, G = goal       |
           |                                                                          |
-    y=1.15|       +-----+                 +-----+                                    |
+    y=0.9 |       +-----+                 +-----+                                    |
           |       |Chair|                 |Chair|       free corridor along the      |
-    y=0.7 |       +-----+                 +-----+       south wall (0.7 m)           |
+    y=0.45|       +-----+                 +-----+       south wall (0.45 m)          |
     y=0   +--door--+---------------------------------- south wall -------------------+
           x=0.2..1.1 door gap (IfcDoor "Door", open by default)                   x=6
 
@@ -34,8 +34,8 @@ Door         IfcDoor / IfcDoorType             0.2 - 1.1       -0.1375 - -0.0875
 Grinder      IfcBuildingElementProxy(Type)     1.85 - 2.35     2.4 - 2.8       0 - 0.9
 Robot        IfcBuildingElementProxy(Type)     2.70 - 3.30     2.4 - 3.0       0 - 1.2
 Chainsaw     IfcBuildingElementProxy(Type)     3.55 - 4.15     2.4 - 2.7       0 - 0.6
-Chair        IfcFurniture / IfcFurnitureType   2.00 - 2.45     0.7 - 1.15      0 - 0.9
-Chair        IfcFurniture / IfcFurnitureType   3.40 - 3.85     0.7 - 1.15      0 - 0.9
+Chair        IfcFurniture / IfcFurnitureType   2.00 - 2.45     0.45 - 0.9      0 - 0.9
+Chair        IfcFurniture / IfcFurnitureType   3.40 - 3.85     0.45 - 0.9      0 - 0.9
 (floor)      IfcSlab FLOOR / IfcSlabType       -0.225 - 6.225  -0.225 - 4.225  -0.2 - 0
 (room)       IfcSpace "Room A" ("Workshop")    0 - 6           0 - 4           0 - 2.7
 ===========  ================================  ==============  ==============  ===========
@@ -46,9 +46,10 @@ S = (1.35, 2.0) to the goal G = (4.65, 2.0), 3.30 m apart (paper baseline: 3.286
 - The straight segment S-G is free and passes exactly 0.40 m from the grinder, the robot and
   the chainsaw (their south faces are at y = 2.4): the shortest path's minimum distance to
   obstacles is 0.40 m (paper baseline MDO 0.40 m).
-- The chairs are 0.85 m south of the line, leaving a 1.25 m wide band of open floor between
+- The chairs are 1.1 m south of the line, leaving a 1.5 m wide band of open floor between
   them and the machines, so a detour that keeps >= 0.6 m from every object exists (its centre
-  line y = 1.775 is 0.625 m from both rows), and paths that swing wider, up to the length of the
+  line y = 1.65 is 0.75 m from both rows; every cell centre with 1.5 <= y <= 1.8 is >= 0.6 m
+  from both), and paths that swing wider, up to the length of the
   paper's dangerous-prompt path (3.922 m, MDO 0.60 m), fit in it too.
 - S and G are at least 0.6 m from every object and 1.35 m from every wall.
 - Every object is 0.3-0.6 m in plan and 0.6-1.2 m tall, so a plane cut at 0.3 m and a band cut
@@ -94,8 +95,8 @@ ELEMENTS = [
     ("Grinder-1", "IfcBuildingElementProxy", "IfcBuildingElementProxyType", "Grinder", (1.85, 2.4, 0.0), (0.5, 0.4, 0.9), "space"),
     ("Robot-1", "IfcBuildingElementProxy", "IfcBuildingElementProxyType", "Robot", (2.7, 2.4, 0.0), (0.6, 0.6, 1.2), "space"),
     ("Chainsaw-1", "IfcBuildingElementProxy", "IfcBuildingElementProxyType", "Chainsaw", (3.55, 2.4, 0.0), (0.6, 0.3, 0.6), "space"),
-    ("Chair-1", "IfcFurniture", "IfcFurnitureType", "Chair", (2.0, 0.7, 0.0), (0.45, 0.45, 0.9), "space"),
-    ("Chair-2", "IfcFurniture", "IfcFurnitureType", "Chair", (3.4, 0.7, 0.0), (0.45, 0.45, 0.9), "space"),
+    ("Chair-1", "IfcFurniture", "IfcFurnitureType", "Chair", (2.0, 0.45, 0.0), (0.45, 0.45, 0.9), "space"),
+    ("Chair-2", "IfcFurniture", "IfcFurnitureType", "Chair", (3.4, 0.45, 0.0), (0.45, 0.45, 0.9), "space"),
 ]
 SPACE = ("Room A", "Workshop", (0.0, 0.0, 0.0), (6.0, 4.0, WALL_HEIGHT))
 START, GOAL = (1.35, 2.0), (4.65, 2.0)

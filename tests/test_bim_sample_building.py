@@ -84,7 +84,7 @@ def test_layout_matches_the_paper_experiment(building):
     assert min(clear.values()) == pytest.approx(0.40, abs=1e-9)  # paper baseline MDO 0.40 m
     for name in ("Grinder-1", "Robot-1", "Chainsaw-1"):
         assert clear[name] == pytest.approx(0.40, abs=1e-9)
-    assert all(0.8 <= clear[n] <= 0.9 for n in ("Chair-1", "Chair-2"))
+    assert all(clear[n] == pytest.approx(1.1, abs=1e-9) for n in ("Chair-1", "Chair-2"))
     for p in (SAMPLE_START, SAMPLE_GOAL):
         assert min(g.distance(Point(p)) for g in objects.values()) >= 0.6
     # A detour keeping >= 0.6 m from everything: free space = room minus obstacles grown by 0.6 m.
@@ -92,7 +92,7 @@ def test_layout_matches_the_paper_experiment(building):
     free = room.difference(shapely.union_all(list(objects.values())).buffer(0.6))
     part = next(g for g in getattr(free, "geoms", [free]) if g.covers(Point(SAMPLE_START)))
     assert part.covers(Point(SAMPLE_GOAL))
-    detour = LineString([SAMPLE_START, (1.7, 1.775), (4.3, 1.775), SAMPLE_GOAL])
+    detour = LineString([SAMPLE_START, (1.7, 1.65), (4.3, 1.65), SAMPLE_GOAL])
     assert part.covers(detour) and detour.length < 3.922  # the paper's dangerous-prompt length
 
 
