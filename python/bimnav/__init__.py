@@ -36,6 +36,7 @@ from ._errors import (
     ShapeError,
     StartBlockedError,
     StartOutOfBoundsError,
+    StoreyNotFoundError,
 )
 
 __version__: str = _bimnav.__version__
@@ -99,5 +100,6 @@ __all__ = [
     "ExpansionLimitError",
     "CancelledError",
     "BimLoadError",
+    "StoreyNotFoundError",
     "LanguageError",
 ]

@@ -69,6 +69,13 @@ class BimLoadError(BimnavError):
     """A building model could not be read; the message names the file and the problem."""
 
 
+class StoreyNotFoundError(BimnavError, KeyError, IndexError):
+    """No storey of that name or index; the message lists the valid ones."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return str(self.args[0]) if self.args else ""
+
+
 class LanguageError(BimnavError):
     """A language backend failed (server error, invalid reply after retries, missing model)."""
 

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .._errors import InvalidParamsError
+from .._errors import InvalidParamsError, StoreyNotFoundError
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..grid import Grid
@@ -193,12 +193,12 @@ class Building:
     def storey(self, key: str | int) -> Storey:
         """A storey by name (exact, then ignoring case) or by index (negative counts from the top).
 
-        :raises KeyError: unknown name, listing the valid names.
-        :raises IndexError: index out of range.
+        :raises bimnav.StoreyNotFoundError: unknown name (listing the valid names) or index out of
+            range; it is also a KeyError and an IndexError.
         """
         if isinstance(key, (int, np.integer)) and not isinstance(key, bool):
             if not -len(self.storeys) <= key < len(self.storeys):
-                raise IndexError(f"storey index {key} out of range: the building has {len(self.storeys)} storeys")
+                raise StoreyNotFoundError(f"storey index {key} out of range: the building has {len(self.storeys)} storeys")
             return self.storeys[key]
         for s in self.storeys:
             if s.name == key:
@@ -206,7 +206,7 @@ class Building:
         for s in self.storeys:
             if s.name.casefold() == str(key).casefold():
                 return s
-        raise KeyError(f"{os.path.basename(self.source) or 'building'} has no storey {key!r}; storeys: {[s.name for s in self.storeys]}")
+        raise StoreyNotFoundError(f"{os.path.basename(self.source) or 'building'} has no storey {key!r}; storeys: {[s.name for s in self.storeys]}")
 
     def families(self) -> dict[str, int]:
         """``{family: count}`` over all storeys, most common first."""
