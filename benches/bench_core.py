@@ -2,7 +2,7 @@
 """End-to-end benchmark of bimnav's core (field + search) against what a Python user would
 write instead, side by side in one run, on the fixed-seed maps of benches/maps.py.
 
-    python benches/bench_core.py                     # full run (~3-5 min on 2 cores)
+    python benches/bench_core.py                     # full run (~1-3 min on 2 cores)
     python benches/bench_core.py --quick             # small sizes, a few seconds
     python benches/bench_core.py --sizes 500,1000 --json out.json --markdown table.md
 
