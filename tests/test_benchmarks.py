@@ -4,7 +4,7 @@
 pytest runs with ``--benchmark-disable`` by default (pyproject), so in CI each benchmarked
 function runs once, untimed: this proves the benches still run and that the baselines agree
 with bimnav. Time them with ``pytest tests/test_benchmarks.py --benchmark-enable``.
-pyastar2d and networkx are in the ``bench`` extra, not ``test``: their parts are skipped
+pyastar2d and networkx are in the ``test`` and ``bench`` extras; their parts are skipped
 when they are not installed.
 """
 
