@@ -8,7 +8,7 @@
 use super::cost::{with_cost, EdgeCost};
 use super::heuristic::{Euclid, Heuristic};
 use super::moves::{allowed, Moves, DI, DJ};
-use super::queue::{Entry, MinHeap};
+use super::queue::{BucketQueue, Entry, MinHeap, OpenList};
 use super::table::{trivial, SearchTable, CLOSED};
 use super::{validate, PathResult, SearchParams};
 use crate::error::{Error, Result};
@@ -69,8 +69,32 @@ pub fn astar(
 /// Best-first search on `g + h` from `start` to `goal` (validated, distinct) over the
 /// 8-connected free cells, with edge cost `cost` and a consistent heuristic `heur`
 /// (evaluated in the table's padded frame).
+///
+/// The open list: without a field, a [`BucketQueue`] (keys of new entries stay within
+/// a few cells' length of the minimum, so its current bucket is a small heap); with
+/// one, a plain [`MinHeap`] (costs spread the keys over more buckets, and the two-level
+/// queue no longer pays). Both pop in the same order, so the result is the same.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn best_first<C: EdgeCost, H: Heuristic>(
+    grid: &Grid,
+    blocked: &[bool],
+    start: (usize, usize),
+    goal: (usize, usize),
+    cost: C,
+    heur: H,
+    max_expansions: u64,
+    cancel: Option<&AtomicBool>,
+) -> Result<PathResult> {
+    if C::UNIFORM {
+        best_first_with::<C, H, BucketQueue>(grid, blocked, start, goal, cost, heur, max_expansions, cancel)
+    } else {
+        best_first_with::<C, H, MinHeap>(grid, blocked, start, goal, cost, heur, max_expansions, cancel)
+    }
+}
+
+/// [`best_first`] with open list `Q`.
+#[allow(clippy::too_many_arguments)]
+fn best_first_with<C: EdgeCost, H: Heuristic, Q: OpenList>(
     grid: &Grid,
     blocked: &[bool],
     start: (usize, usize),
@@ -83,7 +107,7 @@ pub(crate) fn best_first<C: EdgeCost, H: Heuristic>(
     let mut t = SearchTable::new(grid, blocked, 1)?;
     let nx = grid.nx;
     let moves = Moves::new(t.width, nx, grid.resolution);
-    let mut open = MinHeap::with_capacity(4096);
+    let mut open = Q::for_resolution(grid.resolution);
     let ps = t.pid(start.0 as u32, start.1 as u32);
     t.reach(ps, t.state[ps], 0.0, 0);
     open.push(Entry::new(heur.h(start.0 as u32 + 1, start.1 as u32 + 1), 0.0, ps as u32));

@@ -17,6 +17,9 @@ use super::{CostModel, SearchParams};
 pub(crate) trait EdgeCost: Copy {
     /// Cost of the move, in metres-equivalent.
     fn cost(&self, step: f64, v: usize) -> f64;
+
+    /// True when every move costs its step length (no field).
+    const UNIFORM: bool = false;
 }
 
 /// No field: the cost is the step length.
@@ -24,6 +27,8 @@ pub(crate) trait EdgeCost: Copy {
 pub(crate) struct Uniform;
 
 impl EdgeCost for Uniform {
+    const UNIFORM: bool = true;
+
     #[inline(always)]
     fn cost(&self, step: f64, _v: usize) -> f64 {
         step
