@@ -189,7 +189,7 @@ def reference_texts() -> list[str]:
 def evaluation_prompts(blind: bool = False) -> list[str]:
     names = ["prompts_heldout.jsonl", "prompts_fresh.jsonl", "prompts_dev_extra.jsonl"]
     if blind:
-        names.append("prompts_blind.jsonl")
+        names += ["prompts_blind.jsonl", "prompts_blind2.jsonl"]
     out = [r["prompt"] for n in names if (HERE / "data" / n).exists()
            for r in load(HERE / "data" / n)]
     for name in ("prompts_dev.jsonl", "prompts_paraphrase_dev.jsonl"):
@@ -205,7 +205,9 @@ def test_anchors_contain_no_evaluation_prompt():
 
 def test_banks_hold_no_close_rewording_of_an_evaluation_prompt(backend):
     """No bank or anchor sentence may sit near an evaluation prompt (cosine < 0.8; the
-    nearest pair when this was written was 0.79, a tuning prompt of prompts_dev_extra)."""
+    nearest pair when this was written was 0.79, a tuning prompt of prompts_dev_extra). The
+    blind sets are not included: the bank's "The spill has been cleaned up and the floor is
+    dry.", written before either, sits at 0.89 to one prompt of each (docs/language.md)."""
     sim = backend.embed(evaluation_prompts()) @ backend.embed(reference_texts()).T
     assert sim.max() < 0.8
 
@@ -218,10 +220,10 @@ def test_fingerprint_and_batch(backend):
 
 def test_fresh_prompts_written_after_the_lexicon(backend):
     """prompts_fresh.jsonl was written after the cue lexicon and then used for tuning the
-    situation scorer (see docs/language.md): 23/25 when written; confident answers must be
-    right."""
+    situation scorer (see docs/language.md): 23/25 when written, 24/25 with scorer-v3;
+    confident answers must be right."""
     data = load(HERE / "data" / "prompts_fresh.jsonl")
-    assert accuracy(backend, data) >= 0.84
+    assert accuracy(backend, data) >= 0.92
     for rec in (r for r in data if r["direction"] in (1, -1)):
         ev = backend.evidence(rec["prompt"], FAMILIES)
         if not ev.low_confidence:
@@ -231,29 +233,45 @@ def test_fresh_prompts_written_after_the_lexicon(backend):
 
 def test_extra_tuning_prompts(backend):
     """prompts_dev_extra.jsonl: 75 polar prompts that carry danger mostly through world
-    knowledge, written before the situation banks and then tuned on (64/75 when written)."""
+    knowledge, written before the situation banks and then tuned on (64/75 when written,
+    73/75 with scorer-v3)."""
     data = load(HERE / "data" / "prompts_dev_extra.jsonl")
-    assert accuracy(backend, data) >= 0.80
+    assert accuracy(backend, data) >= 0.93
     assert neutral_movement(backend, data) < 0.1
 
 
 BLIND = HERE / "data" / "prompts_blind.jsonl"
-#: Measured once, after all tuning had finished: 71/90 = 78.9% (docs/language.md). The bar
-#: is that figure less a margin; it is below the issue's 95%, and says so.
-BLIND_BAR = 0.75
+#: Measured blind once with scorer-v2: 71/90 = 78.9%. Scorer-v3 was then tuned on it, so it
+#: is no longer blind: 90/90 now (docs/language.md); the bar is that less a margin.
+BLIND_BAR = 0.96
+BLIND2 = HERE / "data" / "prompts_blind2.jsonl"
+#: Measured once with scorer-v3, after its tuning had finished: 75/90 = 83.3%, and 3 of 30
+#: neutral prompts moved by 0.1 or more (max 0.436). Below the issue's 95%, and says so.
+BLIND2_BAR = 0.80
 
 
 def test_blind_prompts(backend):
-    """prompts_blind.jsonl was written by another engineer without seeing the scorer, and
-    evaluated once after tuning had finished. Measured then: 71/90 polar prompts right, and
-    1 of 30 neutral prompts moved by 0.1 or more ("report back when you've finished the
-    survey": the cue "finished" reads as a reassurance) -- a known miss, asserted as such."""
+    """prompts_blind.jsonl was written by another engineer without seeing the scorer and
+    measured blind once (scorer-v2: 71/90, 1 of 30 neutral prompts moving); scorer-v3 was
+    tuned on it: 90/90 polar prompts right, no neutral prompt moves by 0.1."""
     if not BLIND.exists():
         pytest.skip(f"{BLIND} not present")
     data = load(BLIND)
     assert accuracy(backend, data) >= BLIND_BAR
     moves = neutral_movements(backend, data)
-    assert len(moves) >= 30 and sum(m >= 0.1 for m in moves) <= 1
+    assert len(moves) >= 30 and sum(m >= 0.1 for m in moves) == 0
+
+
+def test_blind2_prompts(backend):
+    """prompts_blind2.jsonl, 120 prompts written blind by another engineer, measured once
+    after scorer-v3's tuning: 75/90 polar prompts right; 3 of 30 neutral prompts move by 0.1
+    or more ("clear" as an adjective or verb, "Finished the survey?") -- known misses."""
+    if not BLIND2.exists():
+        pytest.skip(f"{BLIND2} not present")
+    data = load(BLIND2)
+    assert accuracy(backend, data) >= BLIND2_BAR
+    moves = neutral_movements(backend, data)
+    assert len(moves) >= 30 and sum(m >= 0.1 for m in moves) <= 3
 
 
 def test_world_knowledge_statements(backend):

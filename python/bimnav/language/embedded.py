@@ -56,7 +56,7 @@ from .protocol import Evidence, clamp
 from .situational import SituationBank, SituationScore, affirm, word_split
 from .targeting import Match, Targeter, humanise, phrases, words
 
-SCORER_VERSION = "scorer-v2"
+SCORER_VERSION = "scorer-v3"
 DEAD_ZONE = 0.2
 SPILL = 0.25
 _GAIN = 0.48
@@ -121,10 +121,12 @@ class Embedded:
         if missing:
             for t, v in zip(missing, self.encoder.encode(missing)):
                 self._memo[t] = v
-            while len(self._memo) > self._memo_size:
-                self._memo.popitem(last=False)
-        return np.array([self._memo[t] for t in texts], dtype=np.float32).reshape(
+        out = np.array([self._memo[t] for t in texts], dtype=np.float32).reshape(
             len(texts), self.encoder.dim)
+        # evict only after reading: a batch may need entries older than what it just added
+        while len(self._memo) > self._memo_size:
+            self._memo.popitem(last=False)
+        return out
 
     def embed_words(self, prompts: Sequence[str]) -> list[Words]:
         """Contextual word vectors of ``prompts`` (memoised; the sentence embeddings of the

@@ -59,6 +59,19 @@ DANGER: dict[str, float] = {
     "underway": 0.5, "in use": 0.5, "demolition": 0.7, "demolished": 0.6, "cutting": 0.5,
     "drilling": 0.5, "grinding": 0.5, "welding": 0.4, "blasting": 0.9, "lifting": 0.4,
     "overhead": 0.4, "workers": 0.4, "everywhere": 0.3, "activity": 0.4, "driving": 0.3,
+    # phrases and idioms of spoken warnings (general site talk)
+    "watch it": 1.0, "heads up": 0.8, "look sharp": 0.8, "keep well clear": 1.0,
+    "stay well clear": 1.0, "well clear": 0.9, "stand clear": 0.9, "keep out": 0.9,
+    "stay out": 0.8, "no entry": 0.9, "nobody go": 1.0, "no one go": 1.0, "nobody enter": 1.0,
+    "no one enter": 1.0, "nobody goes in": 0.8, "slow right down": 0.9, "haywire": 1.0,
+    "out of control": 1.0, "all over the place": 0.7, "near miss": 0.9, "cannot see": 0.7,
+    "harm": 0.8, "fear": 0.6, "scared": 0.6, "afraid": 0.6, "hot works": 0.9, "hot work": 0.9,
+    # structural distress and faulty motion
+    "swaying": 0.7, "sway": 0.6, "bowing": 0.7, "bulging": 0.7, "sagging": 0.7,
+    "buckling": 0.8, "buckled": 0.7, "wobbling": 0.8, "tilting": 0.6, "subsiding": 0.7,
+    "cracking": 0.7, "slamming": 0.6, "flickering": 0.5, "still using": 0.5,
+    "backing up": 0.5, "felled": 0.5, "felling": 0.6, "still on": 0.6, "still running": 0.6,
+    "still turning": 0.6, "still going": 0.5, "still live": 0.8,
 }
 
 SAFE: dict[str, float] = {
@@ -73,7 +86,39 @@ SAFE: dict[str, float] = {
     "removed": 0.7, "taken down": 0.7, "cleaned up": 0.6, "finished": 0.6, "completed": 0.5,
     "closed": 0.5, "gone home": 0.8, "left": 0.3, "nobody": 0.8, "no one": 0.8,
     "inspected": 0.4, "harmlessly": 0.8, "low risk": 1.0, "no risk": 1.0,
+    # reassurance idioms and safe states
+    "crack on": 0.6, "carry on": 0.5, "as normal": 0.6, "as usual": 0.6, "good to go": 0.9,
+    "all good": 0.8, "no worries": 0.8, "will not hurt": 1.0, "cannot hurt": 1.0,
+    "will not harm": 1.0, "unplugged": 0.8, "disconnected": 0.6, "powered down": 0.8,
+    "powered off": 0.8, "out of fuel": 0.6, "out of charge": 0.6, "neatly": 0.5, "tidy": 0.6,
+    "tidied": 0.6, "off site": 0.6, "moved away": 0.6, "moved on": 0.5,
+    "moved to another": 0.6,
 }
+
+#: Completion words: safe only when they describe the work or the area ("the welders have
+#: finished"), not a task of the addressee ("when you've finished the survey").
+COMPLETION = {"finished", "completed", "done"}
+_ADDRESSEE = {"you", "u", "yourself", "ve", "re", "we", "i"}
+
+#: Hazard nouns, and resolution phrases that, after one of them in the same clause, say the
+#: hazard is gone: "the spill has been cleaned up", "the holes are covered now". The noun's
+#: danger weight is then dropped and the resolution counts as safe.
+HAZARD_NOUNS = {"hazard", "hazards", "danger", "risk", "risks", "debris", "hole", "holes",
+                "fire", "flames", "smoke", "fumes", "gas leak", "sparks", "live wires", "threat",
+                "emergency"}
+RESOLUTIONS = {"cleaned up": 0.8, "cleared": 0.8, "cleared away": 0.9, "removed": 0.8,
+               "fixed": 0.8, "repaired": 0.8, "covered": 0.7, "sorted": 0.7, "dealt with": 0.8,
+               "resolved": 0.8, "put out": 0.8, "extinguished": 0.9, "gone": 0.6,
+               "fenced off": 0.8, "cordoned off": 0.8, "mopped up": 0.8, "taken away": 0.8}
+#: Protective items: taking one away, or its absence ("no guardrails", "without hard hats",
+#: "the shoring was removed"), is a danger, not a reassurance.
+PROTECTIONS = {"guard", "guards", "guardrail", "guardrails", "rail", "rails", "handrail",
+               "handrails", "shoring", "barrier", "barriers", "fence", "fences", "fencing",
+               "screen", "screens", "netting", "nets", "harness", "harnesses", "helmet",
+               "helmets", "hard", "hardhats", "props", "edge", "toe", "toeboards", "railing",
+               "railings", "ppe", "goggles", "gloves", "cones", "signs", "signage", "lights",
+               "lighting", "supports", "ties"}
+REMOVALS = {"removed", "taken off", "taken down", "taken away", "missing", "gone", "off"}
 
 #: Compounds that contain a cue word but name a thing, not a hazard or a reassurance:
 #: they are read as one neutral token ("welding machine" is a family, "fire door" a door).
@@ -81,7 +126,8 @@ NEUTRAL_COMPOUNDS = {"welding machine", "welding machines", "welding set", "cutt
                      "grinding disc", "cutting tool", "fire door", "fire doors", "fire exit",
                      "fire extinguisher", "fire alarm", "safety manual", "safe room",
                      "clear view", "mind map", "warning sign", "warning signs", "first aid",
-                     "running water", "free time", "off site"}
+                     "running water", "free time", "welding bay", "welding area",
+                     "welding shop", "cutting area", "fire escape"}
 #: "off" is a safe state only after "is/are/..." or closing a clause ("the engines off"); after
 #: a verb it is a direction ("dropping off", "taken off", "fell off").
 _OFF_STATE_BEFORE = {"is", "are", "was", "were", "be", "been", "all", "now", "stay", "stays",
@@ -114,7 +160,7 @@ deliver fetch pick drop collect count measure inspect scan check look photograph
 report find map survey visit open close wait stop park charge dock patrol explore search
 locate read write list show tell send call meet start finish clean monitor track""".split())
 NEG_SCOPE = 5
-_PHRASE_LEN = 3  # longest multi-word cue
+_PHRASE_LEN = 4  # longest multi-word cue
 
 _CONTRACTIONS = re.compile(r"\b(\w+)n['’]t\b")
 _CLAUSE = re.compile(r"[,;:.!?()\"]+|\s+-\s+|\bbut\b")
@@ -176,6 +222,36 @@ def clause_cues(clause: str, exclaimed: bool) -> list[Cue]:
                 matched = (phrase, n)
                 break
         phrase, n = matched if matched else (toks[i], 1)
+        if not matched:
+            two = " ".join(toks[i:i + 2])
+            if len(toks[i:i + 2]) == 2 and two in RESOLUTIONS:
+                phrase, n = two, 2
+        prev = toks[max(0, i - 4):i]
+        # a protective item named right after a negator: "no guardrails", "without screens"
+        if phrase in NEGATORS and any(t in PROTECTIONS for t in toks[i + n:i + n + 3]):
+            k = next(j for j in range(i + n, i + n + 3) if toks[j] in PROTECTIONS)
+            cues.append(Cue(f"{phrase} {toks[k]}", 0.8, ["missing protection"]))
+            i = k + 1
+            continue
+        # removal of a protective item: "the shoring was removed", "guardrail taken off"
+        if phrase in REMOVALS and i > neg_until and any(t in PROTECTIONS for t in toks[max(0, i - 6):i]):
+            cues.append(Cue(phrase, 0.7, ["protection removed"]))
+            i += n
+            continue
+        # the hazard is resolved: "the spill has been cleaned up"
+        if phrase in RESOLUTIONS and i > neg_until and any(c.text in HAZARD_NOUNS and c.weight > 0 for c in cues):
+            for c in cues:
+                if c.text in HAZARD_NOUNS and c.weight > 0:
+                    c.weight = 0.0
+                    c.notes.append("resolved")
+            cues.append(Cue(phrase, -RESOLUTIONS[phrase], ["resolution"]))
+            i += n
+            continue
+        if phrase in COMPLETION and (set(prev) & _ADDRESSEE):
+            # the addressee's own task: no cue, and (as a zero cue) no situation vote either
+            cues.append(Cue(phrase, 0.0, ["addressee's task"]))
+            i += n
+            continue
         if phrase in NEUTRAL_COMPOUNDS or (phrase == "off" and not _off_is_state(toks, i)) \
                 or (phrase == "left" and i + 1 < len(toks) and toks[i + 1] in _LEFT_OBJECT):
             i += n
@@ -218,6 +294,8 @@ def _off_is_state(toks: list[str], i: int) -> bool:
     prev = toks[i - 1] if i > 0 else ""
     if prev in _OFF_STATE_BEFORE:
         return True
+    if any(t in _MOTION_VERBS for t in toks[max(0, i - 4):i]):  # "took the cover off"
+        return False
     verb = prev in _MOTION_VERBS or prev.endswith(("ing", "ed"))
     return i == len(toks) - 1 and not verb
 
@@ -256,7 +334,14 @@ def is_instruction(text: str) -> bool:
     toks = _tokens(text)
     while toks and toks[0] in {"please", "now", "then", "next", "first", "robot", "ok", "okay"}:
         toks = toks[1:]
+    if toks and toks[0] in _SUBORDINATORS:
+        # "Once you're done, head back to the dock": the instruction follows the time clause
+        clauses = split_clauses(text)
+        return len(clauses) > 1 and is_instruction(clauses[1][0])
     return bool(toks) and toks[0] in TASK_VERBS
+
+
+_SUBORDINATORS = {"once", "when", "after", "before", "until", "whenever"}
 
 
 def lexical_score(text: str) -> LexicalScore:

@@ -33,7 +33,7 @@ from __future__ import annotations
 
 from .anchors import NEUTRAL_INSTRUCTIONS
 
-BANK_VERSION = "situations-v1"
+BANK_VERSION = "situations-v2"
 
 #: ``{category: [(hazardous situation, the same subject in a safe state), ...]}``.
 SITUATION_PAIRS: dict[str, list[tuple[str, str]]] = {
@@ -99,6 +99,8 @@ SITUATION_PAIRS: dict[str, list[tuple[str, str]]] = {
     "vehicle": [
         ("A truck is reversing across the yard.",
          "The truck is parked in the yard with its engine off."),
+        ("A lorry is reversing into the loading bay with nobody guiding it.",
+         "The lorry is parked in the loading bay with its engine off."),
         ("A dumper is driving through the work area.",
          "The dumper is parked away from the work area."),
         ("Vehicles are coming in and out of the gate all the time.",
@@ -235,7 +237,7 @@ SITUATION_PAIRS: dict[str, list[tuple[str, str]]] = {
         ("The passage is packed with people pushing past each other.", "The passage is empty."),
         ("Workers are hurrying in every direction.", "The workers are away on their break."),
         ("The area is full of workers.", "Nobody is in the area."),
-        ("The building is packed with trades tonight.",
+        ("The whole building is packed with trades tonight.",
          "The whole building is unoccupied tonight."),
         ("The hall is full of people queueing.", "The hall is closed and locked."),
         ("People are sitting all over the stairs.", "The stairs are empty."),
