@@ -163,10 +163,13 @@ mod tests {
         let g = Grid::new([-1.0, -2.0], 0.07, 40, 50).unwrap_or_else(|e| panic!("{e}"));
         let tri = Footprint::new(&[vec![[0.2, -0.4], [1.5, 0.4], [0.2, 1.1]], vec![[1.0, -1.0], [1.3, -1.0], [1.3, -0.5], [1.0, -0.5]]], 1)
             .unwrap_or_else(|e| panic!("{e}"));
-        let fps = vec![square(-0.5, -1.5, 0.8), tri];
+        let (s, c) = 0.6f64.sin_cos();
+        let rot: Vec<[f64; 2]> = [[-0.4, -0.15], [0.4, -0.15], [0.4, 0.15], [-0.4, 0.15]].iter().map(|q| [0.3 + c * q[0] - s * q[1], 0.9 + s * q[0] + c * q[1]]).collect();
+        let rot = Footprint::new(&[rot], 2).unwrap_or_else(|e| panic!("{e}"));
+        let fps = vec![square(-0.5, -1.5, 0.8), tri, rot];
         let run = || {
-            let f = potential(&g, &fps, &[1.0, 2.0], &[1.2, 0.9], 0.4).unwrap_or_else(|e| panic!("{e}"));
-            let m = FieldModel::new(&g, &fps, &[0, 1], 2, 1.2, 0.4).unwrap_or_else(|e| panic!("{e}"));
+            let f = potential(&g, &fps, &[1.0, 2.0, 2.0], &[1.2, 0.9, 0.9], 0.4).unwrap_or_else(|e| panic!("{e}"));
+            let m = FieldModel::new(&g, &fps, &[0, 1, 1], 2, 1.2, 0.4).unwrap_or_else(|e| panic!("{e}"));
             let e = m.evaluate(&[1.0, 2.0], &[1.2, 0.9]).unwrap_or_else(|e| panic!("{e}"));
             let o = crate::occupancy::occupancy(&g, &fps, 0.1).unwrap_or_else(|e| panic!("{e}"));
             (f, e, o)

@@ -1,13 +1,16 @@
 //! Fast exact distances from cell centres to one footprint, a grid row at a time.
 //!
 //! [`Prepared`] is a footprint laid out for tight loops: an axis-aligned rectangle becomes
-//! a closed-form box distance, any other ring a flat list of edges walked once per point
-//! for both the crossing-number inside test and the point-to-segment distance. The result
-//! is the same exact distance to the filled polygon as
-//! [`Footprint::distance`](crate::geometry::Footprint::distance) (parry), up to rounding:
-//! the inside test performs parry's `point_in_poly2d` operations in the same order, and the
-//! squared distance to an edge interior is `cross² / |edge|²`, so a centre lying exactly on
-//! an axis-aligned edge gets exactly 0, as the contract asks.
+//! a closed-form box distance, a rotated rectangle the same box distance in its own frame,
+//! any other ring a flat list of edges walked once per point for both the crossing-number
+//! inside test and the point-to-segment distance. The result is the same exact distance to
+//! the filled polygon as [`Footprint::distance`](crate::geometry::Footprint::distance)
+//! (parry), up to rounding: the inside test performs parry's `point_in_poly2d` operations
+//! in the same order, and the squared distance to an edge interior is `cross² / |edge|²`,
+//! so a centre lying exactly on an axis-aligned edge gets exactly 0, as the contract asks.
+//! Rotated rectangles agree with parry to < 2e-13 m (see [`RotRect::fit`]) and give exactly
+//! 0 inside and on the boundary; a strict cut `D < d_max` may therefore differ from parry's
+//! only for cells within that much of `d_max`.
 //!
 //! Which cells to visit: [`Prepared::window`] and [`Prepared::row_span`] give supersets
 //! (the bounding box grown by the cut-off, rows cut to the disc-rounded box), slightly
@@ -43,6 +46,8 @@ struct Edge {
 enum Part {
     /// Axis-aligned rectangle `(xmin, ymin, xmax, ymax)`.
     Rect([f64; 4]),
+    /// Rotated rectangle, distances taken in its own frame.
+    RotRect(RotRect),
     /// Any simple ring, as its closed list of edges.
     Poly(Vec<Edge>),
 }
@@ -76,6 +81,77 @@ fn is_rect(points: &[nalgebra::Point2<f64>], aabb: &[f64; 4]) -> bool {
             let (a, b) = (points[k], points[(k + 1) % 4]);
             (a.x == b.x) != (a.y == b.y)
         })
+}
+
+/// Largest distance (metres) a ring's vertex may lie from the fitted rectangle for the ring
+/// to be treated as a [`RotRect`]; this bounds the change of every distance.
+const ROT_RECT_TOL: f64 = 1e-13;
+
+/// A rectangle at any rotation: centre `(cx, cy)`, unit axis `(ux, uy)` (the other axis is
+/// `(-uy, ux)`) and half extents `hx`, `hy` along them.
+#[derive(Debug, Clone, Copy)]
+struct RotRect {
+    cx: f64,
+    cy: f64,
+    ux: f64,
+    uy: f64,
+    hx: f64,
+    hy: f64,
+}
+
+impl RotRect {
+    /// The rectangle a 4-vertex ring is, if every vertex lies within [`ROT_RECT_TOL`] of a
+    /// distinct corner of it (which also makes every angle right to within `~1e-13 / side`).
+    ///
+    /// The half extents are the largest vertex coordinates in the rectangle's frame plus a
+    /// few rounding units of the rectangle's size, so that the ring (the convex hull of its
+    /// vertices) lies inside the rectangle even after rounding: points inside or on the
+    /// ring get exactly 0. The rectangle then differs from the ring by at most
+    /// `ROT_RECT_TOL` plus that margin (< 2e-13 m), and so does every distance.
+    fn fit(points: &[nalgebra::Point2<f64>]) -> Option<Self> {
+        if points.len() != 4 {
+            return None;
+        }
+        let p = |k: usize| points[k % 4];
+        let cx = (p(0).x + p(1).x + p(2).x + p(3).x) * 0.25;
+        let cy = (p(0).y + p(1).y + p(2).y + p(3).y) * 0.25;
+        // Axis along edge 0 (and its opposite edge 2, reversed).
+        let (ex, ey) = ((p(1).x - p(0).x) - (p(3).x - p(2).x), (p(1).y - p(0).y) - (p(3).y - p(2).y));
+        let len = ex.hypot(ey);
+        if !(len > 0.0 && len.is_finite()) {
+            return None;
+        }
+        let (ux, uy) = (ex / len, ey / len);
+        let mut seen = [false; 4];
+        let (mut ha, mut hb, mut la, mut lb) = (0.0f64, 0.0f64, f64::INFINITY, f64::INFINITY);
+        for k in 0..4 {
+            let (a, b) = Self::frame(cx, cy, ux, uy, p(k).x, p(k).y);
+            seen[usize::from(a > 0.0) * 2 + usize::from(b > 0.0)] = true;
+            (ha, hb, la, lb) = (ha.max(a.abs()), hb.max(b.abs()), la.min(a.abs()), lb.min(b.abs()));
+        }
+        let margin = 8.0 * f64::EPSILON * (ha + hb);
+        let ok = seen.iter().all(|&s| s)
+            && ha - la <= ROT_RECT_TOL
+            && hb - lb <= ROT_RECT_TOL
+            && margin <= ROT_RECT_TOL
+            && la > 1e3 * ROT_RECT_TOL
+            && lb > 1e3 * ROT_RECT_TOL;
+        ok.then_some(RotRect { cx, cy, ux, uy, hx: ha + margin, hy: hb + margin })
+    }
+
+    /// Coordinates of `(x, y)` in the frame of centre `(cx, cy)` and axes `u`, `perp(u)`.
+    #[inline(always)]
+    fn frame(cx: f64, cy: f64, ux: f64, uy: f64, x: f64, y: f64) -> (f64, f64) {
+        let (qx, qy) = (x - cx, y - cy);
+        (ux * qx + uy * qy, ux * qy - uy * qx)
+    }
+
+    /// Distance from `(x, y)` to the filled rectangle (0 inside or on it).
+    #[inline(always)]
+    fn distance(&self, x: f64, y: f64) -> f64 {
+        let (a, b) = Self::frame(self.cx, self.cy, self.ux, self.uy, x, y);
+        rect_distance(&[-self.hx, -self.hy, self.hx, self.hy], a, b)
+    }
 }
 
 /// `min(a, b)` for non-NaN values. `f64::min` (not a compare-and-select) on purpose: LLVM
@@ -164,6 +240,10 @@ impl Prepared {
                 parts.push(Part::Rect(ring.aabb));
                 continue;
             }
+            if let Some(r) = RotRect::fit(&ring.points) {
+                parts.push(Part::RotRect(r));
+                continue;
+            }
             let n = ring.points.len();
             let edges = (0..n)
                 .map(|k| {
@@ -196,6 +276,7 @@ impl Prepared {
         for part in &self.parts {
             match part {
                 Part::Rect(b) => best = best.min(rect_distance(b, x, y)),
+                Part::RotRect(r) => best = best.min(r.distance(x, y)),
                 Part::Poly(edges) => {
                     let (mut d2, mut parity) = ([f64::INFINITY], [0u64]);
                     for e in edges {
@@ -231,6 +312,16 @@ impl Prepared {
                 Part::Rect(b) => {
                     for (d, &x) in s.d.iter_mut().zip(xs) {
                         *d = min(*d, rect_distance(b, x, y));
+                    }
+                }
+                Part::RotRect(r) if self.parts.len() == 1 => {
+                    for (d, &x) in s.d.iter_mut().zip(xs) {
+                        *d = r.distance(x, y);
+                    }
+                }
+                Part::RotRect(r) => {
+                    for (d, &x) in s.d.iter_mut().zip(xs) {
+                        *d = min(*d, r.distance(x, y));
                     }
                 }
                 Part::Poly(edges) => {
@@ -314,6 +405,44 @@ mod tests {
         assert!(matches!(p.parts.as_slice(), [Part::Rect(_)]));
         let p = Prepared::new(&fp(vec![vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.5, 1.0]]]), 0).unwrap_or_else(|e| panic!("{e}"));
         assert!(matches!(p.parts.as_slice(), [Part::Poly(_)]));
+        // Rotated rectangles, also with rounded vertices.
+        let rot = vec![[0.0, 0.0], [4.0, 3.0], [1.0, 7.0], [-3.0, 4.0]];
+        let p = Prepared::new(&fp(vec![rot]), 0).unwrap_or_else(|e| panic!("{e}"));
+        assert!(matches!(p.parts.as_slice(), [Part::RotRect(_)]));
+        let (s, c) = 0.7f64.sin_cos();
+        let rot: Vec<[f64; 2]> = [[-0.5, -0.2], [0.5, -0.2], [0.5, 0.2], [-0.5, 0.2]].iter().map(|q| [3.1 + c * q[0] - s * q[1], -1.7 + s * q[0] + c * q[1]]).collect();
+        let p = Prepared::new(&fp(vec![rot]), 0).unwrap_or_else(|e| panic!("{e}"));
+        assert!(matches!(p.parts.as_slice(), [Part::RotRect(_)]));
+        // Not quite right angles, or a trapezoid: edge loop.
+        for ring in [vec![[0.0, 0.0], [4.0, 3.0], [1.0, 7.0], [-3.0, 4.000001]], vec![[0.0, 0.0], [4.0, 3.0], [1.0, 7.0], [-2.0, 4.0]]] {
+            let p = Prepared::new(&fp(vec![ring]), 0).unwrap_or_else(|e| panic!("{e}"));
+            assert!(matches!(p.parts.as_slice(), [Part::Poly(_)]));
+        }
+    }
+
+    #[test]
+    fn rotated_rectangle_boundary_and_inside_are_at_zero() {
+        // Edges (4, 3), (-3, 4), ...: exactly perpendicular, and centres fall on them.
+        let ring = vec![[0.0, 0.0], [4.0, 3.0], [1.0, 7.0], [-3.0, 4.0]];
+        let f = fp(vec![ring]);
+        let p = Prepared::new(&f, 0).unwrap_or_else(|e| panic!("{e}"));
+        for (x, y) in [(0.0, 0.0), (4.0, 3.0), (1.0, 7.0), (-3.0, 4.0), (2.0, 1.5), (2.5, 5.0), (-1.0, 5.5), (-1.5, 2.0), (0.5, 3.5), (1.0, 3.0)] {
+            assert_eq!(p.distance(x, y), 0.0, "({x}, {y})");
+        }
+        // Centres at 0.5 j, 0.5 i: row 3 (y = 1.5) meets the first edge at x = 2.
+        let g = Grid::new([-0.25, -0.25], 0.5, 16, 12).unwrap_or_else(|e| panic!("{e}"));
+        let mut s = Scratch::default();
+        p.row_distances(&g, 3, 4, 1, &mut s);
+        assert_eq!(s.d, vec![0.0]);
+        for i in 0..g.ny {
+            p.row_distances(&g, i, 0, g.nx, &mut s);
+            for j in 0..g.nx {
+                let c = g.center(i, j);
+                let want = f.distance(&Point2::new(c[0], c[1]));
+                assert!((s.d[j] - want).abs() <= 1e-12, "[{i}, {j}]: {} vs {want}", s.d[j]);
+                assert_eq!(want == 0.0, s.d[j] == 0.0, "[{i}, {j}]");
+            }
+        }
     }
 
     #[test]
@@ -340,13 +469,17 @@ mod tests {
             cx in -3.0..3.0f64, cy in -3.0..3.0f64,
             radii in prop::collection::vec(0.2..2.0f64, 3..9),
             phase in 0.0..6.3f64,
-            rect in any::<bool>(),
+            kind in 0..3u8,
             pts in prop::collection::vec((-6.0..6.0f64, -6.0..6.0f64), 40),
         ) {
-            let ring = if rect {
-                vec![[cx, cy], [cx + radii[0], cy], [cx + radii[0], cy + radii[1]], [cx, cy + radii[1]]]
-            } else {
-                star(cx, cy, &radii, phase)
+            let (s, c) = phase.sin_cos();
+            let ring = match kind {
+                0 => vec![[cx, cy], [cx + radii[0], cy], [cx + radii[0], cy + radii[1]], [cx, cy + radii[1]]],
+                1 => [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]]
+                    .iter()
+                    .map(|q| [cx + c * q[0] * radii[0] - s * q[1] * radii[1], cy + s * q[0] * radii[0] + c * q[1] * radii[1]])
+                    .collect(),
+                _ => star(cx, cy, &radii, phase),
             };
             let two = vec![ring.clone(), star(cx + 1.0, cy - 0.5, &radii, phase + 0.3)];
             for rings in [vec![ring], two] {
@@ -355,7 +488,8 @@ mod tests {
                 for &(x, y) in &pts {
                     let want = f.distance(&Point2::new(x, y));
                     let got = p.distance(x, y);
-                    prop_assert!((got - want).abs() <= 1e-12 * (1.0 + want), "({x}, {y}): {got} vs {want}");
+                    prop_assert!((got - want).abs() <= 1e-12, "({x}, {y}): {got} vs {want}");
+                    prop_assert!(want != 0.0 || got == 0.0, "({x}, {y}): {got} inside");
                 }
             }
         }

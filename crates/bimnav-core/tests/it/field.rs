@@ -44,22 +44,51 @@ fn ref_distance(rings: &[Vec<[f64; 2]>], p: [f64; 2]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The field by a direct per-cell loop with distance function `dist(k, point)`.
-fn brute_field(g: &Grid, n: usize, gains: &[f64], d_max: &[f64], decay: f64, dist: impl Fn(usize, [f64; 2]) -> f64) -> Vec<f64> {
-    let mut out = vec![0.0; g.len()];
+/// Cells within this distance (metres) of a cut-off may fall on either side of it: the
+/// kernel's distances agree with the oracles only to about this much (rotated rectangles
+/// are measured in their own frame).
+const CUT_BAND: f64 = 1e-12;
+
+/// Is distance `d` (by an oracle) so close to the strict cut `d < cut` that the kernel may
+/// decide it either way? Never for `d = 0` with `cut > 0` (inside is exactly 0).
+fn ambiguous(d: f64, cut: f64) -> bool {
+    (d - cut).abs() <= CUT_BAND && !(d == 0.0 && cut > 0.0)
+}
+
+/// The field by a direct per-cell loop with distance function `dist(k, point)`, as bounds
+/// `(lo, hi)` per cell: terms whose distance is [`ambiguous`] at the cut-off only in `hi`.
+fn brute_field(g: &Grid, n: usize, gains: &[f64], d_max: &[f64], decay: f64, dist: impl Fn(usize, [f64; 2]) -> f64) -> (Vec<f64>, Vec<f64>) {
+    let (mut lo, mut hi) = (vec![0.0; g.len()], vec![0.0; g.len()]);
     for i in 0..g.ny {
         for j in 0..g.nx {
             let c = g.center(i, j);
             for k in 0..n {
                 let d = dist(k, c);
                 let dm = if d_max.len() == 1 { d_max[0] } else { d_max[k] };
-                if d < dm {
-                    out[g.index(i, j)] += gains[k] * (-d / decay).exp();
+                let t = gains[k] * (-d / decay).exp();
+                if ambiguous(d, dm) {
+                    hi[g.index(i, j)] += t;
+                } else if d < dm {
+                    lo[g.index(i, j)] += t;
+                    hi[g.index(i, j)] += t;
                 }
             }
         }
     }
-    out
+    (lo, hi)
+}
+
+/// Every `a[k]` within `[lo[k], hi[k]]` up to `tol · (1 + |bound|)`.
+fn within(a: &[f64], (lo, hi): &(Vec<f64>, Vec<f64>), tol: f64) -> std::result::Result<(), String> {
+    if a.len() != lo.len() {
+        return Err(format!("lengths {} and {}", a.len(), lo.len()));
+    }
+    for (k, ((x, l), h)) in a.iter().zip(lo).zip(hi).enumerate() {
+        if *x < l - tol * (1.0 + l.abs()) || *x > h + tol * (1.0 + h.abs()) {
+            return Err(format!("cell {k}: {x} not in [{l}, {h}]"));
+        }
+    }
+    Ok(())
 }
 
 fn close(a: &[f64], b: &[f64], tol: f64) -> std::result::Result<(), String> {
@@ -136,8 +165,8 @@ proptest! {
         let f = ok(potential(&g, &fps, gains, d_max, decay));
         let by_parry = brute_field(&g, n, gains, d_max, decay, |k, c| fps[k].distance(&Point2::new(c[0], c[1])));
         let by_ref = brute_field(&g, n, gains, d_max, decay, |k, c| ref_distance(&maps[k], c));
-        prop_assert!(close(&f, &by_parry, 1e-12).is_ok(), "{:?}", close(&f, &by_parry, 1e-12));
-        prop_assert!(close(&f, &by_ref, 1e-10).is_ok(), "{:?}", close(&f, &by_ref, 1e-10));
+        prop_assert!(within(&f, &by_parry, 1e-12).is_ok(), "{:?}", within(&f, &by_parry, 1e-12));
+        prop_assert!(within(&f, &by_ref, 1e-10).is_ok(), "{:?}", within(&f, &by_ref, 1e-10));
     }
 
     #[test]
@@ -147,9 +176,14 @@ proptest! {
         for i in 0..g.ny {
             for j in 0..g.nx {
                 let c = g.center(i, j);
-                let want = fps.iter().any(|f| f.distance(&Point2::new(c[0], c[1])) <= radius);
+                let ds: Vec<f64> = fps.iter().map(|f| f.distance(&Point2::new(c[0], c[1]))).collect();
+                let want = ds.iter().any(|&d| d <= radius);
                 let want_ref = maps.iter().any(|r| ref_distance(r, c) <= radius);
-                prop_assert_eq!(occ[g.index(i, j)], want, "[{}, {}]", i, j);
+                // Cells within CUT_BAND of the radius may go either way (0 is exact).
+                let sure = ds.iter().any(|&d| d == 0.0 || d < radius - CUT_BAND) || ds.iter().all(|&d| d > radius + CUT_BAND);
+                if sure {
+                    prop_assert_eq!(occ[g.index(i, j)], want, "[{}, {}]", i, j);
+                }
                 prop_assert_eq!(want, want_ref);
             }
         }
@@ -319,7 +353,7 @@ fn far_from_the_origin() {
     let fps = vec![ok(Footprint::new(&rings, 0))];
     let f = ok(potential(&g, &fps, &[1.5], &[1.0], 0.5));
     let want = brute_field(&g, 1, &[1.5], &[1.0], 0.5, |_, c| ref_distance(&rings, c));
-    assert!(close(&f, &want, 1e-9).is_ok(), "{:?}", close(&f, &want, 1e-9));
+    assert!(within(&f, &want, 1e-9).is_ok(), "{:?}", within(&f, &want, 1e-9));
 }
 
 #[test]
