@@ -79,9 +79,10 @@ def _rings_of(item: Any, index: int) -> list[NDArray[np.float64]]:
         if len(item) == 0:
             raise GeometryError(f"invalid footprint #{index}: it is empty")
         first = item[0]
-        if isinstance(first, np.ndarray) and first.ndim == 2 or (
+        first_is_ring = (isinstance(first, np.ndarray) and first.ndim == 2) or (
             isinstance(first, (list, tuple)) and len(first) > 0 and isinstance(first[0], (list, tuple, np.ndarray))
-        ):
+        )
+        if first_is_ring:
             return [_ring(r, index) for r in item]
         return [_ring(item, index)]
     raise GeometryError(f"invalid footprint #{index}: expected an (N, 2) array or a list of rings, got {type(item).__name__}")
