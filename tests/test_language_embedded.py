@@ -189,7 +189,7 @@ def reference_texts() -> list[str]:
 def evaluation_prompts(blind: bool = False) -> list[str]:
     names = ["prompts_heldout.jsonl", "prompts_fresh.jsonl", "prompts_dev_extra.jsonl"]
     if blind:
-        names += ["prompts_blind.jsonl", "prompts_blind2.jsonl"]
+        names += ["prompts_blind.jsonl", "prompts_blind2.jsonl", "prompts_blind3.jsonl"]
     out = [r["prompt"] for n in names if (HERE / "data" / n).exists()
            for r in load(HERE / "data" / n)]
     for name in ("prompts_dev.jsonl", "prompts_paraphrase_dev.jsonl"):
@@ -210,6 +210,20 @@ def test_banks_hold_no_close_rewording_of_an_evaluation_prompt(backend):
     dry.", written before either, sits at 0.89 to one prompt of each (docs/language.md)."""
     sim = backend.embed(evaluation_prompts()) @ backend.embed(reference_texts()).T
     assert sim.max() < 0.8
+
+
+def test_training_corpus_holds_no_evaluation_prompt(backend):
+    """The head's corpus (training/polarity) was written without seeing the evaluation sets;
+    the few generic sentences that came out near one (cosine >= 0.9: "Go to the kitchen.")
+    were removed before training. The dev, held-out and third blind sets stay unseen."""
+    corpus = [r["prompt"] for p in sorted((HERE.parent / "training" / "polarity").glob("*.jsonl"))
+              for r in load(p)]
+    unseen = [r["prompt"] for r in load(HERE / "data" / "prompts_heldout.jsonl")]
+    unseen += [r["prompt"] for r in load(BLIND3)] if BLIND3.exists() else []
+    if (SHARED / "prompts_dev.jsonl").exists():
+        unseen += [r["prompt"] for r in load(SHARED / "prompts_dev.jsonl")]
+    assert len(corpus) > 2000
+    assert (backend.embed(unseen) @ backend.embed(corpus).T).max() < 0.9
 
 
 def test_fingerprint_and_batch(backend):
@@ -241,37 +255,49 @@ def test_extra_tuning_prompts(backend):
 
 
 BLIND = HERE / "data" / "prompts_blind.jsonl"
-#: Measured blind once with scorer-v2: 71/90 = 78.9%. Scorer-v3 was then tuned on it, so it
-#: is no longer blind: 90/90 now (docs/language.md); the bar is that less a margin.
+#: Measured blind once with scorer-v2: 71/90 = 78.9%. The rules of scorer-v3 were then tuned
+#: on it and scorer-v4's head was trained on it: 90/90 now, a training figure.
 BLIND_BAR = 0.96
 BLIND2 = HERE / "data" / "prompts_blind2.jsonl"
-#: Measured once with scorer-v3, after its tuning had finished: 75/90 = 83.3%, and 3 of 30
-#: neutral prompts moved by 0.1 or more (max 0.436). Below the issue's 95%, and says so.
-BLIND2_BAR = 0.80
+#: Measured once with scorer-v3: 75/90 = 83.3%, 3 of 30 neutral prompts moving by 0.1 or
+#: more. Scorer-v4's head was trained on it, but the rules' cue guards overrule the head on
+#: some of its prompts ("nobody footing it"): 81/90 now, no neutral prompt moving.
+BLIND2_BAR = 0.88
+BLIND3 = HERE / "data" / "prompts_blind3.jsonl"
+#: Written blind by another engineer while scorer-v4 was trained, never trained or tuned on,
+#: measured once when the head was final: 82/90 = 91.1% (scorer-v3's rules alone: 77/90),
+#: 2 of 30 neutral prompts moving by 0.1 or more (max 0.296). Then the cue floor was added
+#: (for "It is not dangerous here" and the demo's safe prompt, checked by cross-validation on
+#: the corpus): 82/90, 4 of 30 neutral prompts moving (max 0.471). Below the issue's 95%.
+BLIND3_BAR = 0.9
+
+
+def _blind(backend, path: Path, bar: float, moving: int) -> None:
+    if not path.exists():
+        pytest.skip(f"{path} not present")
+    data = load(path)
+    assert accuracy(backend, data) >= bar
+    moves = neutral_movements(backend, data)
+    assert len(moves) >= 30 and sum(m >= 0.1 for m in moves) <= moving
 
 
 def test_blind_prompts(backend):
-    """prompts_blind.jsonl was written by another engineer without seeing the scorer and
-    measured blind once (scorer-v2: 71/90, 1 of 30 neutral prompts moving); scorer-v3 was
-    tuned on it: 90/90 polar prompts right, no neutral prompt moves by 0.1."""
-    if not BLIND.exists():
-        pytest.skip(f"{BLIND} not present")
-    data = load(BLIND)
-    assert accuracy(backend, data) >= BLIND_BAR
-    moves = neutral_movements(backend, data)
-    assert len(moves) >= 30 and sum(m >= 0.1 for m in moves) == 0
+    """prompts_blind.jsonl: written by another engineer without seeing the scorer, measured
+    blind once (scorer-v2: 71/90), since tuned and trained on."""
+    _blind(backend, BLIND, BLIND_BAR, 0)
 
 
 def test_blind2_prompts(backend):
-    """prompts_blind2.jsonl, 120 prompts written blind by another engineer, measured once
-    after scorer-v3's tuning: 75/90 polar prompts right; 3 of 30 neutral prompts move by 0.1
-    or more ("clear" as an adjective or verb, "Finished the survey?") -- known misses."""
-    if not BLIND2.exists():
-        pytest.skip(f"{BLIND2} not present")
-    data = load(BLIND2)
-    assert accuracy(backend, data) >= BLIND2_BAR
-    moves = neutral_movements(backend, data)
-    assert len(moves) >= 30 and sum(m >= 0.1 for m in moves) <= 3
+    """prompts_blind2.jsonl: 120 prompts written blind, measured once with scorer-v3 (75/90),
+    since trained on (81/90: the cue guards keep some misreadings)."""
+    _blind(backend, BLIND2, BLIND2_BAR, 0)
+
+
+def test_blind3_prompts(backend):
+    """prompts_blind3.jsonl: 120 prompts written blind, never trained or tuned on, measured
+    once with scorer-v4: 82/90 polar prompts right, 4 of 30 neutral prompts move by 0.1 or
+    more (its misses are listed in docs/language.md)."""
+    _blind(backend, BLIND3, BLIND3_BAR, 4)
 
 
 def test_world_knowledge_statements(backend):

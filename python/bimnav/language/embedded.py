@@ -23,6 +23,15 @@ less than 0.08, because the banks alone are right only about 4 times in 5 on sta
 have not seen; only evidence beyond :data:`STRONG_AT` noise units moves it further. A dead zone
 (:data:`DEAD_ZONE`) then maps small values to exactly "no information".
 
+**Scorer-v4, the learned head** (:mod:`~bimnav.language.head`): for a family that the prompt
+names, or for all of them when it names none, ``danger`` is the head's ``p_danger - p_safe``
+on that text's embeddings and the signals above, with the rules as guards
+(:meth:`Embedded.combine`): a cue sum beyond :data:`CUE_OVERRIDE` of the other sign overrules
+the head, one of :data:`CUE_FLOOR` or more is not weakened by it, a plain instruction
+without cues stays exactly neutral, and without any cue or strong situation evidence the
+value is clipped to :data:`HEAD_WEAK_CAP`. ``Embedded(head=False)`` scores with the rules
+alone (scorer-v3).
+
 **Evidence** per family: ``e = 0.5 + 0.48·danger·w``. A family named in a clause takes that
 clause's cues and situation evidence (``w`` = the match strength); a family not named takes
 those of the clauses that name no family, with ``w = 0.55 + 0.45·hazard`` when the prompt
@@ -43,6 +52,7 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
+from dataclasses import dataclass
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -51,12 +61,13 @@ from . import anchors, situations
 from .cache import cached_array
 from .encoder import Encoder
 from .encoder import Words
+from .head import PolarityHead, feature_row, scalar_features
 from .polarity import Cue, clause_context, clause_cues, clause_spans, is_instruction, split_clauses
 from .protocol import Evidence, clamp
 from .situational import SituationBank, SituationScore, affirm, word_split
 from .targeting import Match, Targeter, humanise, phrases, words
 
-SCORER_VERSION = "scorer-v3"
+SCORER_VERSION = "scorer-v4"
 DEAD_ZONE = 0.2
 SPILL = 0.25
 _GAIN = 0.48
@@ -72,6 +83,15 @@ CUE_BANK = 0.6
 INSTRUCTION_BAR = 3.0
 #: Weight of the polarity axis (in noise units per axis unit) in uncued statements.
 AXIS_MIX = 0.05
+#: The head's ``danger`` without any cue and with situation evidence within STRONG_AT noise
+#: units is clipped to this: world knowledge alone moves a coefficient by less than 0.1.
+HEAD_WEAK_CAP = 0.36
+#: ... and such a score's confidence is at most this (flagged low-confidence).
+HEAD_WEAK_CONFIDENCE = 0.45
+#: A cue sum beyond this outranks the head when the two disagree in sign ...
+CUE_OVERRIDE = 0.5
+#: ... and one of at least this cannot be weakened by it: the stronger of the two counts.
+CUE_FLOOR = 1.0
 
 
 class Embedded:
@@ -88,8 +108,11 @@ class Embedded:
     name = "embedded"
 
     def __init__(self, encoder: Encoder | None = None, cache_dir: str | None = None,
-                 memo_size: int = 4096) -> None:
+                 memo_size: int = 4096, head: PolarityHead | bool = True) -> None:
         self.encoder = encoder or Encoder.load()
+        #: The learned polarity head (:mod:`~bimnav.language.head`); None = scorer-v3 rules.
+        self.head: PolarityHead | None = (PolarityHead.load() if head is True
+                                          else head if isinstance(head, PolarityHead) else None)
         self._memo: OrderedDict[str, np.ndarray] = OrderedDict()
         self._words: OrderedDict[str, Words] = OrderedDict()
         self._memo_size = memo_size
@@ -112,8 +135,9 @@ class Embedded:
 
     @property
     def fingerprint(self) -> str:
+        head = f"head@{self.head.sha256[:12]}" if self.head is not None else "rules"
         return (f"embedded:{self.encoder.name}:{anchors.ANCHORS_VERSION}:"
-                f"{situations.BANK_VERSION}:{SCORER_VERSION}")
+                f"{situations.BANK_VERSION}:{SCORER_VERSION}:{head}")
 
     def embed(self, texts: Sequence[str]) -> np.ndarray:
         """Embeddings of ``texts``, memoised (phrases and family names recur)."""
@@ -252,12 +276,18 @@ class Embedded:
         return self.situations.score(self.embed([prompt])[0], words, spans, contexts, skip, ce,
                                      vecs)
 
-    def _one(self, prompt: str, words: Words, axis: float, families: list[str],
-             hazard: dict[str, float], rooms: list[str]) -> Evidence:
+    def analyse(self, prompt: str, families: Sequence[str], axis: float | None = None,
+                hazard: dict[str, float] | None = None) -> Analysis:
+        """The hand-built signals of ``prompt`` per family (what :meth:`evidence` combines):
+        cue sums, situation evidence, the clauses each family takes its evidence from."""
+        families = list(families)
+        if axis is None:
+            axis = float(self.axis_score([prompt])[0])
+        if hazard is None:
+            hazard = self.hazard(families)
         clauses = [(c, clause_cues(c, ex)) for c, ex in split_clauses(prompt)]
         sit = self.situation(prompt, clauses)
         total = sum(c.weight for _, cues in clauses for c in cues)
-        bank_total = sit.total
         matches = self.targeter.families(prompt, families)
         own = _attribute(matches, clauses)
         named = set().union(*own.values()) if own else set()
@@ -265,32 +295,152 @@ class Embedded:
                       for c in cues)
         general_bank = sum(b for i, b in enumerate(sit.clause_sums) if i not in named)
         instr = is_instruction(prompt)
-        danger = self.direction(total, axis, instr, bank_total)
-        by_family = {}
+        per: dict[str, Signals] = {}
         for fam in families:
             m = next((x for x in matches if x.name == fam), None)
             if m is not None:
-                mine = sum(c.weight for i in own[fam] for c in clauses[i][1])
-                mine_bank = sum(sit.clause_sums[i] for i in own[fam])
-                d = self.direction(mine + general, axis, instr, mine_bank + general_bank)
-                w = m.strength
+                mine = own[fam]
+                cues = sum(c.weight for i in mine for c in clauses[i][1]) + general
+                bank = sum(sit.clause_sums[i] for i in mine) + general_bank
+                keep = [i for i in range(len(clauses)) if i in mine or i not in named]
+                segment = (prompt if len(keep) == len(clauses)
+                           else ", ".join(clauses[i][0] for i in keep))
+                per[fam] = Signals(cues, bank, m.strength, segment, "named")
+            elif matches:
+                per[fam] = Signals(general, general_bank, SPILL, prompt, "spill")
             else:
-                d = (self.direction(general, axis, instr, general_bank) if matches
-                     else danger)
-                w = SPILL if matches else 0.55 + 0.45 * hazard[fam]
-            by_family[fam] = round(clamp(0.5 + _GAIN * self._dead_zone(d) * w, 0.02), 4)
+                per[fam] = Signals(total, sit.total, 0.55 + 0.45 * hazard[fam], prompt,
+                                   "general")
+        return Analysis(prompt, axis, instr, total, sit.total, clauses, sit, matches, per)
+
+    def gated(self, a: Analysis, fam: str) -> bool:
+        """A plain task instruction without cues and without strong situation evidence
+        ("Note the serial number on the excavator") carries no information: exactly 0.5."""
+        s = a.per_family[fam]
+        return a.instruction and s.cues == 0.0 and abs(s.bank) < INSTRUCTION_BAR
+
+    def features(self, a: Analysis, fam: str) -> np.ndarray:
+        """The polarity head's feature row for ``fam`` in the analysed prompt ``a`` (the same
+        function builds the training rows: scripts/train_polarity_head.py)."""
+        s = a.per_family[fam]
+        d = self.direction(s.cues, a.axis, a.instruction, s.bank)
+        wv = self.embed_words([s.segment])[0].vectors
+        return feature_row(self.embed([s.segment])[0], wv, scalar_features(
+            d, s.cues, s.bank, a.axis, a.instruction, a.situation.sentence_z))
+
+    def _head_directions(self, a: Analysis, families: list[str]
+                         ) -> tuple[dict[str, float], dict[str, np.ndarray]]:
+        """``danger`` per family from the head (named and general families; a family the
+        prompt does not name while naming others keeps the rules' spill-over), and the head's
+        class probabilities per segment."""
+        out: dict[str, float] = {}
+        probs: dict[str, np.ndarray] = {}
+        if self.head is None:
+            return out, probs
+        rows: dict[str, np.ndarray] = {}
+        for fam in families:
+            s = a.per_family[fam]
+            if s.how != "spill" and not self.gated(a, fam) and s.segment not in rows:
+                rows[s.segment] = self.features(a, fam)
+        if rows:
+            p = self.head.proba(np.stack(list(rows.values())))
+            probs = dict(zip(rows, p))
+        for fam in families:
+            s = a.per_family[fam]
+            if s.how == "spill":
+                continue
+            if self.gated(a, fam):
+                out[fam] = 0.0
+                continue
+            p = probs[s.segment]
+            out[fam] = self.combine(float(p[2] - p[0]), s.cues, a.axis, a.instruction, s.bank)
+        return out, probs
+
+    @classmethod
+    def combine(cls, head: float, cues: float, axis: float, instruction: bool,
+                bank: float) -> float:
+        """The head's ``danger`` with the rules' guards: a cue (|cue sum| >
+        :data:`CUE_OVERRIDE`) of the other sign outranks it, a strong one (>=
+        :data:`CUE_FLOOR`) is not weakened by it, and without any cue or strong situation
+        evidence it is clipped to :data:`HEAD_WEAK_CAP`."""
+        rules = cls.direction(cues, axis, instruction, bank)
+        if abs(cues) > CUE_OVERRIDE and rules * head < 0:
+            return rules
+        if abs(cues) >= CUE_FLOOR:
+            return math.copysign(max(abs(rules), abs(head)), rules)
+        if cues == 0.0 and abs(bank) <= STRONG_AT:
+            return max(-HEAD_WEAK_CAP, min(HEAD_WEAK_CAP, head))
+        return head
+
+    def _one(self, prompt: str, words: Words, axis: float, families: list[str],
+             hazard: dict[str, float], rooms: list[str]) -> Evidence:
+        a = self.analyse(prompt, families, axis, hazard)
+        rules = self.direction(a.cues, axis, a.instruction, a.bank)
+        learned, probs = self._head_directions(a, families)
+        by_family = {}
+        for fam in families:
+            s = a.per_family[fam]
+            d = learned.get(fam)
+            if d is None:
+                d = self.direction(s.cues, axis, a.instruction, s.bank)
+            by_family[fam] = round(clamp(0.5 + _GAIN * self._dead_zone(d) * s.weight, 0.02), 4)
         room_hits = self.targeter.rooms(prompt, rooms)
-        notes = [_cue_note(c) for _, cues in clauses for c in cues]
+        sit = a.situation
+        notes = [_cue_note(c) for _, cues in a.clauses for c in cues]
         notes += [f"situation '{v.word}' ~ '{v.match}' {v.weight:+.2f}"
                   + (" (negated)" if v.negated else "") for v in sit.votes]
-        notes += [f"targets {m.name} via {m.how} '{m.phrase}'" for m in matches + room_hits]
+        notes += [f"targets {m.name} via {m.how} '{m.phrase}'" for m in a.matches + room_hits]
         notes.append(f"nearest hazard: {sit.nearest_hazard!r} / safe: {sit.nearest_safe!r}")
-        notes.append(f"axis={axis:+.2f} cues={total:+.2f} situation={bank_total:+.2f} "
-                     f"sentence_z={sit.sentence_z:+.2f} danger={danger:+.2f}")
+        for seg, p in probs.items():
+            notes.append(f"head on {seg!r}: safe {p[0]:.2f} neutral {p[1]:.2f} "
+                         f"danger {p[2]:.2f}")
+        danger, confidence = rules, self.confidence(a.cues, axis, a.instruction, a.bank)
+        if prompt in probs:
+            p = probs[prompt]
+            danger = self.combine(float(p[2] - p[0]), a.cues, axis, a.instruction, a.bank)
+            confidence = round(float(p.max()), 3)
+            if a.cues == 0.0 and abs(a.bank) <= STRONG_AT:
+                confidence = min(confidence, HEAD_WEAK_CONFIDENCE)
+        elif self.head is not None and a.instruction and a.cues == 0.0 \
+                and abs(a.bank) < INSTRUCTION_BAR:
+            danger, confidence = 0.0, 0.7
+        elif probs:  # every family takes a part of the prompt: the least sure part decides
+            danger = rules
+            confidence = round(float(min(p.max() for p in probs.values())), 3)
+        notes.append(f"axis={axis:+.2f} cues={a.cues:+.2f} situation={a.bank:+.2f} "
+                     f"sentence_z={sit.sentence_z:+.2f} rules={rules:+.2f} danger={danger:+.2f}")
         return Evidence(by_family=by_family, rooms=[m.name for m in room_hits],
-                        confidence=self.confidence(total, axis, instr, bank_total),
-                        targets=[m.name for m in matches], danger=round(danger, 4),
-                        notes=notes, prompt=prompt, backend=self.fingerprint)
+                        confidence=confidence, targets=[m.name for m in a.matches],
+                        danger=round(danger, 4), notes=notes, prompt=prompt,
+                        backend=self.fingerprint)
+
+
+@dataclass
+class Signals:
+    """One family's share of a prompt: cue sum, situation evidence (noise units), the weight
+    of the prompt for it, the text it takes its evidence from, and how (named / spill /
+    general)."""
+
+    cues: float
+    bank: float
+    weight: float
+    segment: str
+    how: str
+
+
+@dataclass
+class Analysis:
+    """What :meth:`Embedded.analyse` finds in a prompt."""
+
+    prompt: str
+    axis: float
+    instruction: bool
+    cues: float
+    bank: float
+    clauses: list
+    situation: SituationScore
+    matches: list
+    per_family: dict[str, Signals]
 
 
 def _attribute(matches: list[Match], clauses: list[tuple[str, list[Cue]]]) -> dict[str, set[int]]:
