@@ -10,7 +10,7 @@ Cold start is timed in fresh subprocesses: ``import bimnav.language`` + ``Embedd
 empty cache folder (first run ever: sha256 check of the 91 MB weights, anchor vectors
 encoded) and with a warm one (what every later run pays). Warm figures are medians of
 ``time.perf_counter`` timings after a warm-up. "evidence" is the full per-prompt path: encoder,
-cue rules, situation banks, targeting against 14 families and 9 rooms. There is no torch here,
+cue rules, situation banks, the polarity head, targeting against 14 families and 9 rooms. There is no torch here,
 so no sentence-transformers column: the encoder's parity with it is a test, not a benchmark.
 """
 
@@ -137,7 +137,11 @@ def write_readme(table: str, load: str, note: str = "") -> None:
             f"Embedded backend (numpy all-MiniLM-L6-v2, `python benches/bench_language.py`), "
             f"{_dt.date.today().isoformat()}, {machine()}; load average {load} (the machine "
             "is shared with other jobs, so read the figures as upper bounds). BLAS runs "
-            "single-threaded inside the encoder (see `bimnav.language.encoder`)."
+            "single-threaded inside the encoder (see `bimnav.language.encoder`). The first "
+            "run also encodes the situation banks once into the cache; per prompt the encoder "
+            "returns word vectors from the same forward pass. Since scorer-v4, evidence() "
+            "also runs the learned polarity head (three 774-64-3 networks; a family's clause "
+            "that is not the whole prompt costs one more encoder pass)."
             f"{' ' + note if note else ''}\n\n{table}\n<!-- section language: end -->")
     pat = re.compile(r"<!-- section language: begin -->.*?<!-- section language: end -->", re.S)
     text = pat.sub(body, text) if pat.search(text) else text.rstrip() + "\n\n" + body + "\n"
