@@ -95,6 +95,8 @@ def test_planning_failures_have_their_exit_codes(capsys, tmp_path, start, goal, 
     got, doc, err = run_json(capsys, "plan", scene, "--start", start, "--goal", goal, *COMMON)
     assert got == code and doc["error"]["exit_code"] == code and fragment in doc["error"]["type"] + err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    if code == 4 and "Blocked" in doc["error"]["type"]:
+        assert "--snap M" in err and "snap=" not in err
 
 
 @pytest.mark.parametrize("name, content, fragment", [

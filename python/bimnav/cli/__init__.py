@@ -13,6 +13,7 @@ import argparse
 import sys
 from typing import Any, Sequence
 
+from .._errors import GoalBlockedError, StartBlockedError
 from ._common import (
     EXIT_CODES_HELP,
     EXIT_USAGE,
@@ -159,6 +160,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         code = exit_code(exc)
         message = one_line(exc)
+        if isinstance(exc, (StartBlockedError, GoalBlockedError)):
+            # the core's message names the Python keyword; on the command line it is a flag
+            message = message.replace("pass snap=", "pass --snap M")
         print(f"bimnav {args.command}: error: {message}", file=sys.stderr)
         if args.json:
             emit_json({"error": {"type": exc.__class__.__name__, "message": message, "exit_code": code}})
