@@ -4,13 +4,15 @@
     python scripts/train_polarity_head.py --cv       # also leave-one-file-out figures
     python scripts/train_polarity_head.py --cv --no-write --hidden 0   # softmax regression
 
-The corpus is every ``training/polarity/train_*.jsonl`` (2,800 prompts written for training
-by seven writers with different briefs: danger-heavy, safe-heavy, narrative and neutral-heavy,
-radio and slang, formal and permit language, everyday speech, minimal contrast triples) plus
+The corpus is every ``training/polarity/train_*.jsonl`` (4,391 prompts written for training
+by eleven writers with different briefs: danger-heavy, safe-heavy, narrative and
+neutral-heavy, radio and slang, formal and permit language, everyday speech, minimal contrast
+triples, conversational and reported speech, several objects in different states, terse and
+non-native English, a day on site trade by trade) plus
 the prompt sets the rules were already tuned on (``tests/data/prompts_{fresh,dev_extra,blind,
 blind2}.jsonl``). Never trained on: ``shared/nlp/prompts_dev.jsonl`` (the issue's dev set),
-``tests/data/prompts_heldout.jsonl`` and ``tests/data/prompts_blind3.jsonl`` (measured once,
-after training).
+``tests/data/prompts_heldout.jsonl``, ``tests/data/prompts_blind3.jsonl`` and
+``tests/data/prompts_blind4.jsonl`` (measured once, after training).
 
 A record gives one feature row per family it speaks about: its target, or, when it has none,
 the prompt as a whole (or each family it names). Features come from

@@ -189,7 +189,8 @@ def reference_texts() -> list[str]:
 def evaluation_prompts(blind: bool = False) -> list[str]:
     names = ["prompts_heldout.jsonl", "prompts_fresh.jsonl", "prompts_dev_extra.jsonl"]
     if blind:
-        names += ["prompts_blind.jsonl", "prompts_blind2.jsonl", "prompts_blind3.jsonl"]
+        names += ["prompts_blind.jsonl", "prompts_blind2.jsonl", "prompts_blind3.jsonl",
+                  "prompts_blind4.jsonl"]
     out = [r["prompt"] for n in names if (HERE / "data" / n).exists()
            for r in load(HERE / "data" / n)]
     for name in ("prompts_dev.jsonl", "prompts_paraphrase_dev.jsonl"):
@@ -219,7 +220,8 @@ def test_training_corpus_holds_no_evaluation_prompt(backend):
     corpus = [r["prompt"] for p in sorted((HERE.parent / "training" / "polarity").glob("*.jsonl"))
               for r in load(p)]
     unseen = [r["prompt"] for r in load(HERE / "data" / "prompts_heldout.jsonl")]
-    unseen += [r["prompt"] for r in load(BLIND3)] if BLIND3.exists() else []
+    for path in (BLIND3, BLIND4):
+        unseen += [r["prompt"] for r in load(path)] if path.exists() else []
     if (SHARED / "prompts_dev.jsonl").exists():
         unseen += [r["prompt"] for r in load(SHARED / "prompts_dev.jsonl")]
     assert len(corpus) > 2000
@@ -264,12 +266,17 @@ BLIND2 = HERE / "data" / "prompts_blind2.jsonl"
 #: some of its prompts ("nobody footing it"): 81/90 now, no neutral prompt moving.
 BLIND2_BAR = 0.88
 BLIND3 = HERE / "data" / "prompts_blind3.jsonl"
-#: Written blind by another engineer while scorer-v4 was trained, never trained or tuned on,
-#: measured once when the head was final: 82/90 = 91.1% (scorer-v3's rules alone: 77/90),
-#: 2 of 30 neutral prompts moving by 0.1 or more (max 0.296). Then the cue floor was added
-#: (for "It is not dangerous here" and the demo's safe prompt, checked by cross-validation on
-#: the corpus): 82/90, 4 of 30 neutral prompts moving (max 0.471). Below the issue's 95%.
-BLIND3_BAR = 0.9
+#: Written blind by another engineer while scorer-v4 was trained, never trained or tuned on.
+#: Measured once with the first head (2,796 training prompts): 82/90 = 91.1% (scorer-v3's
+#: rules alone: 77/90), 2 of 30 neutral prompts moving by 0.1 or more; 82/90 and 4 of 30 after
+#: the cue floor was added (for "It is not dangerous here" and the demo's safe prompt). With
+#: the shipped head (4,391 training prompts, none near it): 84/90 = 93.3%, 3 of 30 moving.
+BLIND3_BAR = 0.92
+BLIND4 = HERE / "data" / "prompts_blind4.jsonl"
+#: Written blind by another engineer while the shipped head was trained, never trained or
+#: tuned on, measured once with it: 81/90 = 90.0% (rules alone: 75/90), 1 of 30 neutral
+#: prompts moving by 0.1 or more (max 0.339; rules alone: 8). Below the issue's 95%.
+BLIND4_BAR = 0.88
 
 
 def _blind(backend, path: Path, bar: float, moving: int) -> None:
@@ -294,10 +301,15 @@ def test_blind2_prompts(backend):
 
 
 def test_blind3_prompts(backend):
-    """prompts_blind3.jsonl: 120 prompts written blind, never trained or tuned on, measured
-    once with scorer-v4: 82/90 polar prompts right, 4 of 30 neutral prompts move by 0.1 or
-    more (its misses are listed in docs/language.md)."""
-    _blind(backend, BLIND3, BLIND3_BAR, 4)
+    """prompts_blind3.jsonl: 120 prompts written blind, never trained or tuned on: 84/90
+    polar prompts right, 3 of 30 neutral prompts move by 0.1 or more (docs/language.md)."""
+    _blind(backend, BLIND3, BLIND3_BAR, 3)
+
+
+def test_blind4_prompts(backend):
+    """prompts_blind4.jsonl: 120 prompts written blind, never trained or tuned on, measured
+    once with the shipped head: 81/90 polar prompts right, 1 of 30 neutral prompts moves."""
+    _blind(backend, BLIND4, BLIND4_BAR, 1)
 
 
 def test_world_knowledge_statements(backend):

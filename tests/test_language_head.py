@@ -105,7 +105,8 @@ def test_shipped_head_was_trained_on_this_corpus():
     assert corpus and {p.name for p in corpus} <= set(files)
     for p in corpus:
         assert files[p.name] == hashlib.sha256(p.read_bytes()).hexdigest(), p.name
-    for name in ("prompts_dev.jsonl", "prompts_heldout.jsonl", "prompts_blind3.jsonl"):
+    for name in ("prompts_dev.jsonl", "prompts_heldout.jsonl", "prompts_blind3.jsonl",
+                 "prompts_blind4.jsonl"):
         assert name not in files  # never trained on
     assert len(head.members) >= 1 and head.meta["rows"]
     assert set(CLASSES) == set(next(iter(head.meta["rows"].values())))
