@@ -190,7 +190,7 @@ def evaluation_prompts(blind: bool = False) -> list[str]:
     names = ["prompts_heldout.jsonl", "prompts_fresh.jsonl", "prompts_dev_extra.jsonl"]
     if blind:
         names += ["prompts_blind.jsonl", "prompts_blind2.jsonl", "prompts_blind3.jsonl",
-                  "prompts_blind4.jsonl"]
+                  "prompts_blind4.jsonl", "prompts_blind5.jsonl"]
     out = [r["prompt"] for n in names if (HERE / "data" / n).exists()
            for r in load(HERE / "data" / n)]
     for name in ("prompts_dev.jsonl", "prompts_paraphrase_dev.jsonl"):
@@ -277,6 +277,12 @@ BLIND4 = HERE / "data" / "prompts_blind4.jsonl"
 #: tuned on, measured once with it: 81/90 = 90.0% (rules alone: 75/90), 1 of 30 neutral
 #: prompts moving by 0.1 or more (max 0.339; rules alone: 8). Below the issue's 95%.
 BLIND4_BAR = 0.88
+BLIND5 = HERE / "data" / "prompts_blind5.jsonl"
+#: Written blind by a third engineer after the shipped head was final, measured once with it:
+#: 80/90 = 88.9% (rules alone: 71/90), 2 of 30 neutral prompts moving (max 0.468). Five of
+#: its prompts happen to sit within cosine 0.9 of a corpus prompt (written independently);
+#: without them 77/87. Two repeat a blind3/blind4 prompt word for word.
+BLIND5_BAR = 0.87
 
 
 def _blind(backend, path: Path, bar: float, moving: int) -> None:
@@ -310,6 +316,12 @@ def test_blind4_prompts(backend):
     """prompts_blind4.jsonl: 120 prompts written blind, never trained or tuned on, measured
     once with the shipped head: 81/90 polar prompts right, 1 of 30 neutral prompts moves."""
     _blind(backend, BLIND4, BLIND4_BAR, 1)
+
+
+def test_blind5_prompts(backend):
+    """prompts_blind5.jsonl: 120 prompts written blind after the head was final, measured
+    once: 80/90 polar prompts right, 2 of 30 neutral prompts move by 0.1 or more."""
+    _blind(backend, BLIND5, BLIND5_BAR, 2)
 
 
 def test_world_knowledge_statements(backend):
