@@ -401,11 +401,7 @@ class Embedded:
             confidence = round(float(p.max()), 3)
             if a.cues == 0.0 and abs(a.bank) <= STRONG_AT:
                 confidence = min(confidence, HEAD_WEAK_CONFIDENCE)
-        elif self.head is not None and a.instruction and a.cues == 0.0 \
-                and abs(a.bank) < INSTRUCTION_BAR:
-            danger, confidence = 0.0, 0.7
         elif probs:  # every family takes a part of the prompt: the least sure part decides
-            danger = rules
             confidence = round(float(min(p.max() for p in probs.values())), 3)
         notes.append(f"axis={axis:+.2f} cues={a.cues:+.2f} situation={a.bank:+.2f} "
                      f"sentence_z={sit.sentence_z:+.2f} rules={rules:+.2f} danger={danger:+.2f}")

@@ -27,6 +27,7 @@ checks that the shipped head was trained on the corpus in the repository.
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 from dataclasses import dataclass, field
 from importlib import resources
@@ -125,8 +126,6 @@ class PolarityHead:
             raw = Path(path).read_bytes()
             where = str(path)
         try:
-            import io
-
             with np.load(io.BytesIO(raw)) as z:
                 meta = json.loads(bytes(z["meta"]).decode())
                 if meta.get("layout") != FEATURE_LAYOUT:
