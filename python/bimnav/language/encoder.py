@@ -185,6 +185,9 @@ class Words:
     text: list[str]
     spans: list[tuple[int, int]]
     vectors: np.ndarray  # (len(text), 384) float32, unit rows
+    #: States after the first ``Encoder.keep_layer`` layers, one row per token of the
+    #: sentence (specials included, padding not), when the encoder was asked to keep them.
+    lower: np.ndarray | None = None
 
 
 def _word_groups(enc: Any) -> list[list[int]]:
@@ -214,12 +217,51 @@ def _layer_norm(x: np.ndarray, w: np.ndarray, b: np.ndarray) -> np.ndarray:
     return (x - mu) / np.sqrt(var + _EPS) * w + b
 
 
+def attention_bias(mask: np.ndarray) -> np.ndarray:
+    """Additive attention bias ``(n, 1, 1, L)``: 0 on real tokens, float32 min on padding."""
+    return ((1.0 - mask[:, None, None, :]) * np.finfo(np.float32).min).astype(np.float32)
+
+
+def layer(x: np.ndarray, bias: np.ndarray, w: Any, p: str) -> np.ndarray:
+    """One BERT layer (post-LN): self-attention, then the GELU feed-forward, each with a
+    residual and LayerNorm. ``w[p + name]`` are the weights (torch layout, ``out x in``)."""
+    n, L, _ = x.shape
+    hd = _HIDDEN // _HEADS
+    scale = np.float32(1.0 / math.sqrt(hd))
+
+    def lin(t: np.ndarray, name: str) -> np.ndarray:
+        # 2-D matmul: numpy sends it to BLAS (a 3-D one against a transposed memmap takes
+        # a loop ~10x slower).
+        flat = t.reshape(-1, t.shape[-1]) @ w[p + name + ".weight"].T
+        return (flat + w[p + name + ".bias"]).reshape(*t.shape[:-1], -1)
+
+    def heads(t: np.ndarray) -> np.ndarray:
+        return t.reshape(n, L, _HEADS, hd).transpose(0, 2, 1, 3)
+
+    q = heads(lin(x, "attention.self.query"))
+    k = heads(lin(x, "attention.self.key"))
+    v = heads(lin(x, "attention.self.value"))
+    s = (q @ k.transpose(0, 1, 3, 2)) * scale + bias
+    s = np.exp(s - s.max(-1, keepdims=True))
+    s /= s.sum(-1, keepdims=True)
+    ctx = (s @ v).transpose(0, 2, 1, 3).reshape(n, L, _HIDDEN)
+    x = _layer_norm(lin(ctx, "attention.output.dense") + x,
+                    w[p + "attention.output.LayerNorm.weight"],
+                    w[p + "attention.output.LayerNorm.bias"])
+    h = gelu(lin(x, "intermediate.dense"))
+    return _layer_norm(lin(h, "output.dense") + x,
+                       w[p + "output.LayerNorm.weight"], w[p + "output.LayerNorm.bias"])
+
+
 class Encoder:
     """The numpy all-MiniLM-L6-v2: ``encode(sentences) -> (n, 384)`` unit vectors, float32."""
 
     dim = _HIDDEN
     #: BLAS threads during :meth:`encode` (see :class:`_BlasThreads`); None leaves BLAS alone.
     blas_threads: int | None = 1
+    #: If set, :meth:`encode_words` also keeps each sentence's states after this many layers
+    #: (``Words.lower``): the tuned polarity head starts from them.
+    keep_layer: int | None = None
 
     def __init__(self, weights: dict[str, np.ndarray], tokenizer: object, name: str) -> None:
         self.w = weights
@@ -284,10 +326,13 @@ class Encoder:
                 encs = self.tokenizer.encode_batch(texts)  # type: ignore[attr-defined]
                 ids = np.array([e.ids for e in encs], dtype=np.int64)
                 mask = np.array([e.attention_mask for e in encs], dtype=np.int64)
-                x = self._forward(ids, mask)
+                kept: list[np.ndarray] = []
+                x = self._forward(ids, mask, kept)
                 out[idx] = self._pool(x, mask)
                 for j, i in enumerate(idx):
                     words[i] = _merge_pieces(texts[j], encs[j], x[j])
+                    if kept:
+                        words[i].lower = kept[0][j, :int(mask[j].sum())].copy()
         return out, [w for w in words if w is not None]
 
     def word_texts(self, sentences: Sequence[str]) -> list[list[str]]:
@@ -296,42 +341,35 @@ class Encoder:
         return [[s[e.offsets[p[0]][0]:e.offsets[p[-1]][1]].lower() for p in _word_groups(e)]
                 for s, e in zip(sentences, encs)]
 
-    def _forward(self, ids: np.ndarray, mask: np.ndarray) -> np.ndarray:
-        w = self.w
-        n, L = ids.shape
-        x = (w["embeddings.word_embeddings.weight"][ids]
-             + w["embeddings.position_embeddings.weight"][:L][None]
-             + w["embeddings.token_type_embeddings.weight"][0])
-        x = _layer_norm(x, w["embeddings.LayerNorm.weight"], w["embeddings.LayerNorm.bias"])
-        bias = ((1.0 - mask[:, None, None, :]) * np.finfo(np.float32).min).astype(np.float32)
-        hd = _HIDDEN // _HEADS
-        scale = np.float32(1.0 / math.sqrt(hd))
+    def _forward(self, ids: np.ndarray, mask: np.ndarray,
+                 kept: list[np.ndarray] | None = None) -> np.ndarray:
+        x = self.embed_tokens(ids)
+        bias = attention_bias(mask)
         for i in range(_LAYERS):
-            p = f"encoder.layer.{i}."
-
-            def lin(t: np.ndarray, name: str) -> np.ndarray:
-                # 2-D matmul: numpy sends it to BLAS (a 3-D one against a transposed
-                # memmap takes a loop ~10x slower).
-                flat = t.reshape(-1, t.shape[-1]) @ w[p + name + ".weight"].T
-                return (flat + w[p + name + ".bias"]).reshape(*t.shape[:-1], -1)
-
-            def heads(t: np.ndarray) -> np.ndarray:
-                return t.reshape(n, L, _HEADS, hd).transpose(0, 2, 1, 3)
-
-            q = heads(lin(x, "attention.self.query"))
-            k = heads(lin(x, "attention.self.key"))
-            v = heads(lin(x, "attention.self.value"))
-            s = (q @ k.transpose(0, 1, 3, 2)) * scale + bias
-            s = np.exp(s - s.max(-1, keepdims=True))
-            s /= s.sum(-1, keepdims=True)
-            ctx = (s @ v).transpose(0, 2, 1, 3).reshape(n, L, _HIDDEN)
-            x = _layer_norm(lin(ctx, "attention.output.dense") + x,
-                            w[p + "attention.output.LayerNorm.weight"],
-                            w[p + "attention.output.LayerNorm.bias"])
-            h = gelu(lin(x, "intermediate.dense"))
-            x = _layer_norm(lin(h, "output.dense") + x,
-                            w[p + "output.LayerNorm.weight"], w[p + "output.LayerNorm.bias"])
+            if kept is not None and i == self.keep_layer:
+                kept.append(x)
+            x = layer(x, bias, self.w, f"encoder.layer.{i}.")
         return x
+
+    def embed_tokens(self, ids: np.ndarray) -> np.ndarray:
+        """The input of layer 0: word + position + token-type embeddings, layer-normed."""
+        w = self.w
+        x = (w["embeddings.word_embeddings.weight"][ids]
+             + w["embeddings.position_embeddings.weight"][:ids.shape[1]][None]
+             + w["embeddings.token_type_embeddings.weight"][0])
+        return _layer_norm(x, w["embeddings.LayerNorm.weight"], w["embeddings.LayerNorm.bias"])
+
+    def states(self, sentences: Sequence[str], upto: int = _LAYERS
+               ) -> tuple[np.ndarray, np.ndarray]:
+        """Hidden states after the first ``upto`` layers, ``(n, longest, 384)`` float32, and
+        the attention mask ``(n, longest)``; one batch (the caller keeps batches small)."""
+        ids, mask = self.tokenize(list(sentences))
+        with _BlasThreads(self.blas_threads):
+            x = self.embed_tokens(ids)
+            bias = attention_bias(mask)
+            for i in range(upto):
+                x = layer(x, bias, self.w, f"encoder.layer.{i}.")
+        return x, mask
 
     @staticmethod
     def _pool(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
