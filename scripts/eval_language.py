@@ -3,6 +3,7 @@
     python scripts/eval_language.py                 # dev, held-out, fresh, dev-extra
     python scripts/eval_language.py --misses        # also print every miss
     python scripts/eval_language.py --sets tests/data/prompts_blind.jsonl
+    python scripts/eval_language.py --head rules      # scorer-v3, the rules alone
 
 Uses the same rule as tests/test_language_embedded.py: a prompt's value is its target
 family's evidence (or the mean over the families when it targets none), and its sign must
@@ -75,9 +76,24 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--sets", nargs="*", type=Path, default=None)
     ap.add_argument("--misses", action="store_true")
+    ap.add_argument("--head", default=None,
+                    help="'rules' (scorer-v3), a tuned head .npz, or a frozen-feature head .npz")
     args = ap.parse_args()
     t0 = time.perf_counter()
-    backend = get_backend("embedded")
+    if args.head is None:
+        backend = get_backend("embedded")
+    else:
+        from bimnav.language.embedded import Embedded
+        from bimnav.language.head import PolarityHead
+        from bimnav.language.tuned import TunedHead
+
+        if args.head == "rules":
+            backend = Embedded(head=False)
+        else:
+            try:
+                backend = Embedded(head=TunedHead.load(args.head))
+            except Exception:
+                backend = Embedded(head=PolarityHead.load(args.head))
     print(f"backend {backend.fingerprint} loaded in {time.perf_counter() - t0:.2f} s")
     for path in args.sets or DEFAULT_SETS:
         if not path.exists():

@@ -1,4 +1,7 @@
-"""Train the embedded scorer's polarity head (bimnav/data/polarity_head.npz).
+"""Train the frozen-feature polarity head, scorer-v4's, now a baseline (build/polarity_head.npz).
+
+Scorer-v5 ships the tuned head instead (scripts/train_polarity_tuned.py). Compare the two
+with ``python scripts/eval_language.py --head build/polarity_head.npz --sets ...``.
 
     python scripts/train_polarity_head.py            # train on the corpus, write the head
     python scripts/train_polarity_head.py --cv       # also leave-one-file-out figures
@@ -41,7 +44,7 @@ ROOT = Path(__file__).resolve().parent.parent
 CORPUS = sorted((ROOT / "training" / "polarity").glob("train_*.jsonl"))
 TUNED = [ROOT / "tests" / "data" / f"prompts_{n}.jsonl"
          for n in ("fresh", "dev_extra", "blind", "blind2")]
-OUT = ROOT / "python" / "bimnav" / "data" / "polarity_head.npz"
+OUT = ROOT / "build" / "polarity_head.npz"
 FAMILIES = ["Wall", "Grinder", "Chainsaw", "Robot", "Chair", "Forklift", "Scaffold",
             "Welding machine", "Excavator", "Ladder", "Door", "Column", "Window", "Table"]
 LABEL = {-1: 0, 0: 1, 1: 2}

@@ -1,20 +1,17 @@
-"""The learned polarity head: its training routine against known answers, persistence,
-bad files, and that the shipped head was trained on the corpus in this repository."""
+"""The frozen-feature polarity head (scorer-v4's, now a baseline): its training routine
+against known answers, persistence and bad files."""
 
 from __future__ import annotations
 
 import hashlib
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from bimnav import LanguageError
-from bimnav.language.head import (CLASSES, FEATURE_LAYOUT, N_SCALARS, PolarityHead, feature_row,
+from bimnav.language.head import (FEATURE_LAYOUT, N_SCALARS, PolarityHead, feature_row,
                                   fit, scalar_features, softmax)
-
-ROOT = Path(__file__).resolve().parent.parent
 
 
 def blobs(n: int = 300, k: int = 5, seed: int = 0, noise: int | None = None
@@ -94,19 +91,3 @@ def test_feature_row_layout():
     assert np.array_equal(row[:384], emb) and (row[384:768] == 1).all()
     assert row[-N_SCALARS:].tolist() == pytest.approx([0.5, np.tanh(1), np.tanh(1), 2.0, 1.0, 0])
     assert feature_row(emb, np.zeros((0, 384)), np.zeros(N_SCALARS))[384:768].sum() == 0
-
-
-def test_shipped_head_was_trained_on_this_corpus():
-    """Retrain with scripts/train_polarity_head.py after changing the corpus or the scorer's
-    rules: the shipped file records the sha256 of every file it was trained on."""
-    head = PolarityHead.load()
-    files = head.meta["files"]
-    corpus = sorted((ROOT / "training" / "polarity").glob("train_*.jsonl"))
-    assert corpus and {p.name for p in corpus} <= set(files)
-    for p in corpus:
-        assert files[p.name] == hashlib.sha256(p.read_bytes()).hexdigest(), p.name
-    for name in ("prompts_dev.jsonl", "prompts_heldout.jsonl", "prompts_blind3.jsonl",
-                 "prompts_blind4.jsonl"):
-        assert name not in files  # never trained on
-    assert len(head.members) >= 1 and head.meta["rows"]
-    assert set(CLASSES) == set(next(iter(head.meta["rows"].values())))

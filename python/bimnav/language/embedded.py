@@ -23,14 +23,17 @@ less than 0.08, because the banks alone are right only about 4 times in 5 on sta
 have not seen; only evidence beyond :data:`STRONG_AT` noise units moves it further. A dead zone
 (:data:`DEAD_ZONE`) then maps small values to exactly "no information".
 
-**Scorer-v4, the learned head** (:mod:`~bimnav.language.head`): for a family that the prompt
+**Scorer-v5, the tuned head** (:mod:`~bimnav.language.tuned`): for a family that the prompt
 names, or for all of them when it names none, ``danger`` is the head's ``p_danger - p_safe``
-on that text's embeddings and the signals above, with the rules as guards
-(:meth:`Embedded.combine`): a cue sum beyond :data:`CUE_OVERRIDE` of the other sign overrules
-the head, one of :data:`CUE_FLOOR` or more is not weakened by it, a plain instruction
-without cues stays exactly neutral, and without any cue or strong situation evidence the
-value is clipped to :data:`HEAD_WEAK_CAP`. ``Embedded(head=False)`` scores with the rules
-alone (scorer-v3).
+on the text that family takes its evidence from. The head is MiniLM with its top two layers
+adapted (low-rank updates learned from a labelled corpus of safety prompts) and the signals
+above among its inputs. The rules stay as guards (:meth:`Embedded.combine`): a strong cue
+sum (:data:`CUE_FLOOR`) decides the sign and the head may only strengthen it, a single cue
+word does not overrule the head, a plain instruction without cues stays exactly neutral,
+and without any cue or strong situation evidence the value is clipped to
+:data:`HEAD_WEAK_CAP`. ``Embedded(head=False)`` scores with the rules
+alone (scorer-v3); ``Embedded(head=PolarityHead.load(path))`` with scorer-v4's
+frozen-feature head (:mod:`~bimnav.language.head`).
 
 **Evidence** per family: ``e = 0.5 + 0.48·danger·w``. A family named in a clause takes that
 clause's cues and situation evidence (``w`` = the match strength); a family not named takes
@@ -62,14 +65,17 @@ from .cache import cached_array
 from .encoder import Encoder
 from .encoder import Words
 from .head import PolarityHead, feature_row, scalar_features
+from .tuned import TunedHead
 from .polarity import Cue, clause_context, clause_cues, clause_spans, is_instruction, split_clauses
 from .protocol import Evidence, clamp
 from .situational import SituationBank, SituationScore, affirm, word_split
 from .targeting import Match, Targeter, humanise, phrases, words
 
-SCORER_VERSION = "scorer-v4"
+SCORER_VERSION = "scorer-v5"
 DEAD_ZONE = 0.2
 SPILL = 0.25
+#: Texts whose frozen-layer states are memoised for the tuned head (~25 KB each).
+_LOWER_MEMO = 256
 _GAIN = 0.48
 #: Situation evidence alone (noise units u): danger = WEAK_CAP·tanh(BANK_SLOPE·u)
 #: + STRONG_GAIN·tanh(u - STRONG_AT) beyond STRONG_AT.
@@ -88,9 +94,11 @@ AXIS_MIX = 0.05
 HEAD_WEAK_CAP = 0.36
 #: ... and such a score's confidence is at most this (flagged low-confidence).
 HEAD_WEAK_CONFIDENCE = 0.45
-#: A cue sum beyond this outranks the head when the two disagree in sign ...
-CUE_OVERRIDE = 0.5
-#: ... and one of at least this cannot be weakened by it: the stronger of the two counts.
+#: A cue sum below this is no cue for the head's clip (see Embedded.weak).
+WEAK_CUE = 0.5
+#: A cue sum of at least this decides the sign over the head (a learned model must not
+#: turn "The environment is incredibly safe" into a warning); the head may only strengthen
+#: it.
 CUE_FLOOR = 1.0
 
 
@@ -108,13 +116,21 @@ class Embedded:
     name = "embedded"
 
     def __init__(self, encoder: Encoder | None = None, cache_dir: str | None = None,
-                 memo_size: int = 4096, head: PolarityHead | bool = True) -> None:
+                 memo_size: int = 4096, head: TunedHead | PolarityHead | bool = True
+                 ) -> None:
         self.encoder = encoder or Encoder.load()
-        #: The learned polarity head (:mod:`~bimnav.language.head`); None = scorer-v3 rules.
-        self.head: PolarityHead | None = (PolarityHead.load() if head is True
-                                          else head if isinstance(head, PolarityHead) else None)
+        #: The learned polarity head: the tuned encoder layers (:mod:`~bimnav.language.tuned`,
+        #: the default), a frozen-feature head (:mod:`~bimnav.language.head`), or None for the
+        #: scorer-v3 rules alone (``head=False``).
+        self.head: TunedHead | PolarityHead | None = (
+            TunedHead.load() if head is True
+            else head if isinstance(head, (TunedHead, PolarityHead)) else None)
+        if isinstance(self.head, TunedHead):
+            # keep the frozen layers' output of each prompt: the head starts from it
+            self.encoder.keep_layer = self.head.first
         self._memo: OrderedDict[str, np.ndarray] = OrderedDict()
         self._words: OrderedDict[str, Words] = OrderedDict()
+        self._lower: OrderedDict[str, np.ndarray] = OrderedDict()
         self._memo_size = memo_size
         pairs = anchors.POLARITY_PAIRS
         texts = ([a for a, _ in pairs] + [b for _, b in pairs] + anchors.NEUTRAL_INSTRUCTIONS
@@ -135,7 +151,9 @@ class Embedded:
 
     @property
     def fingerprint(self) -> str:
-        head = f"head@{self.head.sha256[:12]}" if self.head is not None else "rules"
+        head = ("rules" if self.head is None else
+                f"{'tuned' if isinstance(self.head, TunedHead) else 'head'}@"
+                f"{self.head.sha256[:12]}")
         return (f"embedded:{self.encoder.name}:{anchors.ANCHORS_VERSION}:"
                 f"{situations.BANK_VERSION}:{SCORER_VERSION}:{head}")
 
@@ -160,9 +178,12 @@ class Embedded:
             vecs, words = self.encoder.encode_words(missing)
             for t, v, w in zip(missing, vecs, words):
                 self._memo[t] = v
+                if w.lower is not None:  # kept apart, for the recent texts only
+                    self._lower[t], w.lower = w.lower, None
                 self._words[t] = w
-            for memo in (self._memo, self._words):
-                while len(memo) > self._memo_size:
+            for memo, size in ((self._memo, self._memo_size), (self._words, self._memo_size),
+                               (self._lower, _LOWER_MEMO)):
+                while len(memo) > size:
                     memo.popitem(last=False)
         return [self._words[t] for t in prompts]
 
@@ -319,14 +340,41 @@ class Embedded:
         s = a.per_family[fam]
         return a.instruction and s.cues == 0.0 and abs(s.bank) < INSTRUCTION_BAR
 
-    def features(self, a: Analysis, fam: str) -> np.ndarray:
-        """The polarity head's feature row for ``fam`` in the analysed prompt ``a`` (the same
-        function builds the training rows: scripts/train_polarity_head.py)."""
+    def scalars(self, a: Analysis, fam: str) -> np.ndarray:
+        """The six hand-built signals of ``fam`` in the analysed prompt ``a``
+        (:func:`~bimnav.language.head.scalar_features`)."""
         s = a.per_family[fam]
         d = self.direction(s.cues, a.axis, a.instruction, s.bank)
+        return scalar_features(d, s.cues, s.bank, a.axis, a.instruction,
+                               a.situation.sentence_z)
+
+    def features(self, a: Analysis, fam: str) -> np.ndarray:
+        """The frozen-feature head's row for ``fam`` in the analysed prompt ``a`` (the same
+        function builds its training rows: scripts/train_polarity_head.py)."""
+        s = a.per_family[fam]
         wv = self.embed_words([s.segment])[0].vectors
-        return feature_row(self.embed([s.segment])[0], wv, scalar_features(
-            d, s.cues, s.bank, a.axis, a.instruction, a.situation.sentence_z))
+        return feature_row(self.embed([s.segment])[0], wv, self.scalars(a, fam))
+
+    def head_proba(self, a: Analysis, families: Sequence[str]) -> dict[str, np.ndarray]:
+        """The head's class probabilities (safe, neutral, danger) per segment that some
+        family takes its evidence from (named and general families, not spill-over, not
+        gated instructions)."""
+        rows: dict[str, str] = {}
+        for fam in families:
+            s = a.per_family[fam]
+            if s.how != "spill" and not self.gated(a, fam) and s.segment not in rows:
+                rows[s.segment] = fam
+        if not rows or self.head is None:
+            return {}
+        segs = list(rows)
+        if isinstance(self.head, TunedHead):
+            sc = np.stack([self.scalars(a, rows[t]) for t in segs])
+            lower = ([self._lower.get(t) for t in segs]
+                     if self.encoder.keep_layer == self.head.first else None)
+            p = self.head.proba(self.encoder, segs, sc, lower)
+        else:
+            p = self.head.proba(np.stack([self.features(a, rows[t]) for t in segs]))
+        return dict(zip(segs, p))
 
     def _head_directions(self, a: Analysis, families: list[str]
                          ) -> tuple[dict[str, float], dict[str, np.ndarray]]:
@@ -334,17 +382,9 @@ class Embedded:
         prompt does not name while naming others keeps the rules' spill-over), and the head's
         class probabilities per segment."""
         out: dict[str, float] = {}
-        probs: dict[str, np.ndarray] = {}
         if self.head is None:
-            return out, probs
-        rows: dict[str, np.ndarray] = {}
-        for fam in families:
-            s = a.per_family[fam]
-            if s.how != "spill" and not self.gated(a, fam) and s.segment not in rows:
-                rows[s.segment] = self.features(a, fam)
-        if rows:
-            p = self.head.proba(np.stack(list(rows.values())))
-            probs = dict(zip(rows, p))
+            return out, {}
+        probs = self.head_proba(a, families)
         for fam in families:
             s = a.per_family[fam]
             if s.how == "spill":
@@ -359,18 +399,27 @@ class Embedded:
     @classmethod
     def combine(cls, head: float, cues: float, axis: float, instruction: bool,
                 bank: float) -> float:
-        """The head's ``danger`` with the rules' guards: a cue (|cue sum| >
-        :data:`CUE_OVERRIDE`) of the other sign outranks it, a strong one (>=
-        :data:`CUE_FLOOR`) is not weakened by it, and without any cue or strong situation
-        evidence it is clipped to :data:`HEAD_WEAK_CAP`."""
+        """The head's ``danger`` with the rules' guards. A strong cue sum (at least
+        :data:`CUE_FLOOR`: two cue words, or an intensified one) decides the sign: the head
+        may make it stronger, not weaker or opposite. Without a cue (:meth:`weak`) or strong
+        situation evidence the head is clipped to :data:`HEAD_WEAK_CAP`. Otherwise the head decides:
+        it sees the cue sum among its inputs and reads the sentence, so a single cue word
+        read the wrong way ("Nobody has fenced off the shaft": "nobody" reassures a
+        lexicon) does not overrule it."""
         rules = cls.direction(cues, axis, instruction, bank)
-        if abs(cues) > CUE_OVERRIDE and rules * head < 0:
-            return rules
         if abs(cues) >= CUE_FLOOR:
-            return math.copysign(max(abs(rules), abs(head)), rules)
-        if cues == 0.0 and abs(bank) <= STRONG_AT:
+            return math.copysign(max(abs(rules), abs(head)), rules) if rules * head > 0 \
+                else rules
+        if cls.weak(cues, bank):
             return max(-HEAD_WEAK_CAP, min(HEAD_WEAK_CAP, head))
         return head
+
+    @staticmethod
+    def weak(cues: float, bank: float) -> bool:
+        """No cue word worth the name (|cue sum| < :data:`WEAK_CUE`: a hedge, "closed") and
+        situation evidence within :data:`STRONG_AT` noise units: the head's reading is world
+        knowledge alone, and is clipped to :data:`HEAD_WEAK_CAP`."""
+        return abs(cues) < WEAK_CUE and abs(bank) <= STRONG_AT
 
     def _one(self, prompt: str, words: Words, axis: float, families: list[str],
              hazard: dict[str, float], rooms: list[str]) -> Evidence:
@@ -399,7 +448,7 @@ class Embedded:
             p = probs[prompt]
             danger = self.combine(float(p[2] - p[0]), a.cues, axis, a.instruction, a.bank)
             confidence = round(float(p.max()), 3)
-            if a.cues == 0.0 and abs(a.bank) <= STRONG_AT:
+            if self.weak(a.cues, a.bank):
                 confidence = min(confidence, HEAD_WEAK_CONFIDENCE)
         elif probs:  # every family takes a part of the prompt: the least sure part decides
             confidence = round(float(min(p.max() for p in probs.values())), 3)

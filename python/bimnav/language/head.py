@@ -1,4 +1,12 @@
-"""The learned polarity head of the embedded scorer (scorer-v4).
+"""The frozen-feature polarity head (scorer-v4's; since scorer-v5 a baseline, not shipped).
+
+Scorer-v5 adapts the encoder's top layers instead (:mod:`~bimnav.language.tuned`): on the
+blind sets it is right 4-8 points more often than this head, whose inputs cannot represent
+"Nobody has fenced off the shaft" differently from "Nobody is on the floor". This module
+keeps the classifier, its training routine and the feature layout, so that the baseline can
+be rebuilt (``scripts/train_polarity_head.py``, written to ``build/polarity_head.npz``) and
+loaded with ``PolarityHead.load(path)`` into ``Embedded(head=...)``. The shared helpers
+(:func:`scalar_features`, :func:`softmax`) are used by both heads.
 
 The hand-built signals of :mod:`~bimnav.language.embedded` (cue lexicon, situation banks,
 anchor axis) are right on the prompts they were tuned on and wrong, confidently, on many
@@ -18,10 +26,8 @@ into three classes: safer, no information, more dangerous. ``danger = p_danger -
 The model is an ensemble of one-hidden-layer networks (tanh, standardised inputs, L2,
 L-BFGS), mean of their probabilities; with ``hidden = 0`` it is a softmax regression.
 
-The weights ship as ``bimnav/data/polarity_head.npz`` with the training record (corpus files
-and their sha256, counts, hyper-parameters, cross-validated accuracy).
-``scripts/train_polarity_head.py`` rebuilds it from ``training/polarity/*.jsonl``; a test
-checks that the shipped head was trained on the corpus in the repository.
+A head file holds the weights and the training record (corpus files and their sha256,
+counts, hyper-parameters, cross-validated accuracy).
 """
 
 from __future__ import annotations
@@ -30,7 +36,6 @@ import hashlib
 import io
 import json
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -38,7 +43,6 @@ import numpy as np
 
 from .._errors import LanguageError
 
-HEAD_FILE = "polarity_head.npz"
 #: Layout of a feature row; part of the shipped file, checked on load.
 FEATURE_LAYOUT = "segment-embedding:384|word-max:384|scalars:6"
 N_SCALARS = 6
@@ -116,15 +120,14 @@ class PolarityHead:
             np.savez_compressed(fh, **arrays)
 
     @classmethod
-    def load(cls, path: str | Path | None = None) -> "PolarityHead":
-        """The shipped head (or the one at ``path``)."""
-        if path is None:
-            ref = resources.files("bimnav") / "data" / HEAD_FILE
-            raw = ref.read_bytes()
-            where = str(ref)
-        else:
+    def load(cls, path: str | Path) -> "PolarityHead":
+        """The head at ``path`` (:class:`LanguageError` naming the file if it is not one)."""
+        where = str(path)
+        try:
             raw = Path(path).read_bytes()
-            where = str(path)
+        except OSError as exc:
+            raise LanguageError(f"{where}: cannot read the polarity head ({exc}); build it "
+                                "with scripts/train_polarity_head.py") from exc
         try:
             with np.load(io.BytesIO(raw)) as z:
                 meta = json.loads(bytes(z["meta"]).decode())
