@@ -139,9 +139,11 @@ def write_readme(table: str, load: str, note: str = "") -> None:
             "is shared with other jobs, so read the figures as upper bounds). BLAS runs "
             "single-threaded inside the encoder (see `bimnav.language.encoder`). The first "
             "run also encodes the situation banks once into the cache; per prompt the encoder "
-            "returns word vectors from the same forward pass. Since scorer-v4, evidence() "
-            "also runs the learned polarity head (three 774-64-3 networks; a family's clause "
-            "that is not the whole prompt costs one more encoder pass)."
+            "returns word vectors from the same forward pass. Since scorer-v5, evidence() "
+            "also runs the tuned polarity head: MiniLM's top two layers with their low-rank "
+            "updates, from the frozen layers' output kept from that pass, and a 774-64-3 "
+            "classifier (a family's clause that is not the whole prompt costs one more "
+            "encoder pass)."
             f"{' ' + note if note else ''}\n\n{table}\n<!-- section language: end -->")
     pat = re.compile(r"<!-- section language: begin -->.*?<!-- section language: end -->", re.S)
     text = pat.sub(body, text) if pat.search(text) else text.rstrip() + "\n\n" + body + "\n"
