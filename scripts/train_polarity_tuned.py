@@ -317,7 +317,7 @@ def main() -> int:
         "rows": {p.name: {c: int((data[p][2] == i).sum()) for i, c in enumerate(CLASSES)}
                  for p in files},
         **hyper, "seeds": seeds, "features_from": backend.fingerprint,
-        "cv_by_file": cv, "cv_model": f"one model, seed {args.seeds[0] if not args.members else seeds[0]}",
+        "cv_by_file": cv, "cv_model": f"one model, seed {seeds[0]}",
         "numpy_vs_jax_max_abs_diff": diff, "train_sign_right": round(train_acc[0], 4),
     }
     args.out.parent.mkdir(parents=True, exist_ok=True)

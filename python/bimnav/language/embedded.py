@@ -28,11 +28,11 @@ names, or for all of them when it names none, ``danger`` is the head's ``p_dange
 on the text that family takes its evidence from. The head is MiniLM with its top two layers
 adapted (low-rank updates learned from a labelled corpus of safety prompts) and the signals
 above among its inputs. The rules stay as guards (:meth:`Embedded.combine`): a strong cue
-sum (:data:`CUE_FLOOR`) decides the sign and the head may only strengthen it, a single cue
-word does not overrule the head, a plain instruction without cues stays exactly neutral,
-and without any cue or strong situation evidence the value is clipped to
-:data:`HEAD_WEAK_CAP`. ``Embedded(head=False)`` scores with the rules
-alone (scorer-v3); ``Embedded(head=PolarityHead.load(path))`` with scorer-v4's
+sum (:data:`CUE_FLOOR`) decides the sign and the head may only strengthen it, a weaker cue
+("nobody", "off", "careful") does not overrule the head, a plain instruction without cues
+stays exactly neutral, and without any cue or strong situation evidence the value is
+clipped to :data:`HEAD_WEAK_CAP`. ``Embedded(head=False)`` scores with the rules alone
+(scorer-v3); ``Embedded(head=PolarityHead.load(path))`` with scorer-v4's
 frozen-feature head (:mod:`~bimnav.language.head`).
 
 **Evidence** per family: ``e = 0.5 + 0.48·danger·w``. A family named in a clause takes that
@@ -65,11 +65,11 @@ from .cache import cached_array
 from .encoder import Encoder
 from .encoder import Words
 from .head import PolarityHead, feature_row, scalar_features
-from .tuned import TunedHead
 from .polarity import Cue, clause_context, clause_cues, clause_spans, is_instruction, split_clauses
 from .protocol import Evidence, clamp
 from .situational import SituationBank, SituationScore, affirm, word_split
 from .targeting import Match, Targeter, humanise, phrases, words
+from .tuned import TunedHead
 
 SCORER_VERSION = "scorer-v5"
 DEAD_ZONE = 0.2
@@ -126,7 +126,8 @@ class Embedded:
             TunedHead.load() if head is True
             else head if isinstance(head, (TunedHead, PolarityHead)) else None)
         if isinstance(self.head, TunedHead):
-            # keep the frozen layers' output of each prompt: the head starts from it
+            # keep the frozen layers' output of each prompt: the head starts from it (this
+            # sets the attribute on a caller's encoder too; it only adds Words.lower)
             self.encoder.keep_layer = self.head.first
         self._memo: OrderedDict[str, np.ndarray] = OrderedDict()
         self._words: OrderedDict[str, Words] = OrderedDict()
@@ -400,12 +401,13 @@ class Embedded:
     def combine(cls, head: float, cues: float, axis: float, instruction: bool,
                 bank: float) -> float:
         """The head's ``danger`` with the rules' guards. A strong cue sum (at least
-        :data:`CUE_FLOOR`: two cue words, or an intensified one) decides the sign: the head
-        may make it stronger, not weaker or opposite. Without a cue (:meth:`weak`) or strong
-        situation evidence the head is clipped to :data:`HEAD_WEAK_CAP`. Otherwise the head decides:
-        it sees the cue sum among its inputs and reads the sentence, so a single cue word
-        read the wrong way ("Nobody has fenced off the shaft": "nobody" reassures a
-        lexicon) does not overrule it."""
+        :data:`CUE_FLOOR`: an explicit "dangerous", "safe" or "hazard", two weaker cue
+        words, or an intensified one) decides the sign: the head may make it stronger, not
+        weaker or opposite. Without a cue (:meth:`weak`) or strong situation evidence the
+        head is clipped to :data:`HEAD_WEAK_CAP`. Otherwise the head decides: it sees the cue
+        sum among its inputs and reads the sentence, so a weaker cue read the wrong way
+        ("Nobody has fenced off the shaft": "nobody" reassures a lexicon, -0.8) does not
+        overrule it."""
         rules = cls.direction(cues, axis, instruction, bank)
         if abs(cues) >= CUE_FLOOR:
             return math.copysign(max(abs(rules), abs(head)), rules) if rules * head > 0 \
