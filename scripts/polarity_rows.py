@@ -22,8 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bimnav.language.embedded import Embedded
-from bimnav.language.head import scalar_features
+from bimnav.language.embedded import Analysis, Embedded
 
 ROOT = Path(__file__).resolve().parent.parent
 CORPUS = sorted((ROOT / "training" / "polarity").glob("train_*.jsonl"))
@@ -52,8 +51,9 @@ def sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def rows_of(backend: Embedded, rec: dict) -> list[tuple[str, np.ndarray]]:
-    """``(segment, scalars)`` of one labelled record (see the module docstring)."""
+def row_families(backend: Embedded, rec: dict) -> tuple[Analysis, list[str]]:
+    """The analysed prompt of one labelled record and the families that give it a row (see
+    the module docstring): one per distinct segment, gated instructions left out."""
     fams = FAMILIES + ([rec["target"]] if rec.get("target") and rec["target"] not in FAMILIES
                        else [])
     a = backend.analyse(rec["prompt"], fams)
@@ -64,14 +64,18 @@ def rows_of(backend: Embedded, rec: dict) -> list[tuple[str, np.ndarray]]:
         chosen = named or [fams[0]]
     seen, out = set(), []
     for fam in chosen:
-        s = a.per_family[fam]
-        if s.segment in seen or backend.gated(a, fam):
+        seg = a.per_family[fam].segment
+        if seg in seen or backend.gated(a, fam):
             continue
-        seen.add(s.segment)
-        d = backend.direction(s.cues, a.axis, a.instruction, s.bank)
-        out.append((s.segment, scalar_features(d, s.cues, s.bank, a.axis, a.instruction,
-                                               a.situation.sentence_z)))
-    return out
+        seen.add(seg)
+        out.append(fam)
+    return a, out
+
+
+def rows_of(backend: Embedded, rec: dict) -> list[tuple[str, np.ndarray]]:
+    """``(segment, scalars)`` of one labelled record."""
+    a, fams = row_families(backend, rec)
+    return [(a.per_family[f].segment, backend.scalars(a, f)) for f in fams]
 
 
 def corpus_rows(backend: Embedded, files: list[Path], cache: Path | None) -> dict:

@@ -28,8 +28,6 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
-import hashlib
-import json
 import pickle
 import sys
 import time
@@ -37,45 +35,19 @@ from pathlib import Path
 
 import numpy as np
 
-from bimnav.language.embedded import Embedded
-from bimnav.language.head import CLASSES, PolarityHead, fit
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from polarity_rows import CORPUS, LABEL, ROOT, TUNED, load, row_families, sha256  # noqa: E402
 
-ROOT = Path(__file__).resolve().parent.parent
-CORPUS = sorted((ROOT / "training" / "polarity").glob("train_*.jsonl"))
-TUNED = [ROOT / "tests" / "data" / f"prompts_{n}.jsonl"
-         for n in ("fresh", "dev_extra", "blind", "blind2")]
+from bimnav.language.embedded import Embedded  # noqa: E402
+from bimnav.language.head import CLASSES, PolarityHead, fit  # noqa: E402
+
 OUT = ROOT / "build" / "polarity_head.npz"
-FAMILIES = ["Wall", "Grinder", "Chainsaw", "Robot", "Chair", "Forklift", "Scaffold",
-            "Welding machine", "Excavator", "Ladder", "Door", "Column", "Window", "Table"]
-LABEL = {-1: 0, 0: 1, 1: 2}
-
-
-def load(path: Path) -> list[dict]:
-    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
 
 def rows_of(backend: Embedded, rec: dict) -> list[np.ndarray]:
     """Feature rows of one labelled record (see the module docstring)."""
-    fams = FAMILIES + ([rec["target"]] if rec.get("target") and rec["target"] not in FAMILIES
-                       else [])
-    a = backend.analyse(rec["prompt"], fams)
-    if rec.get("target"):
-        chosen = [rec["target"]]
-    else:
-        named = [f for f in fams if a.per_family[f].how == "named"]
-        chosen = named or [fams[0]]
-    seen, out = set(), []
-    for fam in chosen:
-        seg = a.per_family[fam].segment
-        if seg in seen or backend.gated(a, fam):
-            continue
-        seen.add(seg)
-        out.append(backend.features(a, fam))
-    return out
-
-
-def sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+    a, fams = row_families(backend, rec)
+    return [backend.features(a, f) for f in fams]
 
 
 def featurise(backend: Embedded, files: list[Path], cache: Path | None) -> dict:

@@ -36,6 +36,7 @@ from polarity_rows import CORPUS, ROOT, TUNED, corpus_rows, sha256  # noqa: E402
 from bimnav.language.embedded import Embedded  # noqa: E402
 from bimnav.language.encoder import Encoder  # noqa: E402
 from bimnav.language.head import CLASSES  # noqa: E402
+from bimnav.language.head import Member as HeadMember  # noqa: E402
 from bimnav.language.tuned import (FULL_TARGETS, LORA_TARGETS, N_LAYERS,  # noqa: E402
                                    Member, TunedHead)
 
@@ -181,8 +182,10 @@ def train(states: list[np.ndarray], scalars: np.ndarray, labels: np.ndarray,
                   file=sys.stderr, flush=True)
     lora = {k: (np.asarray(a), np.asarray(b) * scale) for k, (a, b) in params["lora"].items()}
     full = {k: np.asarray(v) for k, v in params["full"].items()}
-    head = TunedHead(first, [Member(lora, full, mu, sd, *(np.asarray(params[k], np.float64)
-                                                          for k in ("w1", "b1", "w2", "b2")))])
+    d_pool = 2 * d  # the pooled part of the classifier's input is not standardised
+    clf = HeadMember(np.r_[np.zeros(d_pool), mu], np.r_[np.ones(d_pool), sd],
+                     *(np.asarray(params[k], np.float64) for k in ("w1", "b1", "w2", "b2")))
+    head = TunedHead(first, [Member(lora, full, clf)])
 
     def jax_proba(st: list[np.ndarray], sc: np.ndarray) -> np.ndarray:
         """The trained model's probabilities through JAX (to check the numpy forward)."""

@@ -14,6 +14,7 @@ import pytest
 from bimnav import LanguageError
 from bimnav.language.encoder import Encoder
 from bimnav.language.head import CLASSES
+from bimnav.language.head import Member as HeadMember
 from bimnav.language.tuned import (FULL_TARGETS, LAYOUT, LORA_TARGETS, N_LAYERS, Member,
                                    TunedHead, pooled)
 
@@ -42,8 +43,8 @@ def make_head(encoder: Encoder, first: int = 4, rank: int = 3, seed: int = 0,
             v = np.asarray(encoder.w[f"encoder.layer.{i}.{name}"], np.float32)
             full[f"{i}.{name}"] = v if zero else v + rng.normal(0, 0.01, v.shape).astype(np.float32)
     k = 2 * 384 + 6
-    member = Member(lora, full, np.zeros(6), np.ones(6), rng.normal(0, 0.05, (k, 8)),
-                    np.zeros(8), rng.normal(0, 0.5, (8, 3)), np.zeros(3))
+    member = Member(lora, full, HeadMember(np.zeros(k), np.ones(k), rng.normal(0, 0.05, (k, 8)),
+                                           np.zeros(8), rng.normal(0, 0.5, (8, 3)), np.zeros(3)))
     return TunedHead(first, [member], {"note": "t"})
 
 

@@ -342,10 +342,12 @@ class Encoder:
                 for s, e in zip(sentences, encs)]
 
     def _forward(self, ids: np.ndarray, mask: np.ndarray,
-                 kept: list[np.ndarray] | None = None) -> np.ndarray:
+                 kept: list[np.ndarray] | None = None, upto: int = _LAYERS) -> np.ndarray:
+        """States after the first ``upto`` layers; the input of layer ``keep_layer`` is
+        appended to ``kept`` on the way."""
         x = self.embed_tokens(ids)
         bias = attention_bias(mask)
-        for i in range(_LAYERS):
+        for i in range(upto):
             if kept is not None and i == self.keep_layer:
                 kept.append(x)
             x = layer(x, bias, self.w, f"encoder.layer.{i}.")
@@ -365,11 +367,7 @@ class Encoder:
         the attention mask ``(n, longest)``; one batch (the caller keeps batches small)."""
         ids, mask = self.tokenize(list(sentences))
         with _BlasThreads(self.blas_threads):
-            x = self.embed_tokens(ids)
-            bias = attention_bias(mask)
-            for i in range(upto):
-                x = layer(x, bias, self.w, f"encoder.layer.{i}.")
-        return x, mask
+            return self._forward(ids, mask, upto=upto), mask
 
     @staticmethod
     def _pool(x: np.ndarray, mask: np.ndarray) -> np.ndarray:

@@ -37,6 +37,7 @@ import numpy as np
 
 from .._errors import LanguageError
 from .encoder import Encoder, attention_bias, layer
+from .head import Member as HeadMember
 from .head import softmax
 
 TUNED_FILE = "polarity_tuned.npz"
@@ -50,6 +51,7 @@ FULL_TARGETS = tuple(f"{t}.bias" for t in LORA_TARGETS) + (
     "attention.output.LayerNorm.weight", "attention.output.LayerNorm.bias",
     "output.LayerNorm.weight", "output.LayerNorm.bias")
 N_LAYERS = 6
+_CLASSIFIER = ("mu", "sd", "w1", "b1", "w2", "b2")
 
 
 def pooled(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -68,12 +70,9 @@ class Member:
     lora: dict[str, tuple[np.ndarray, np.ndarray]]
     #: Re-learned vectors ``{f"{layer}.{name}": v}`` (biases, LayerNorms).
     full: dict[str, np.ndarray]
-    mu: np.ndarray
-    sd: np.ndarray
-    w1: np.ndarray
-    b1: np.ndarray
-    w2: np.ndarray
-    b2: np.ndarray
+    #: The tanh classifier over ``[pooled states (768), signals (6)]``; its standardisation
+    #: leaves the pooled part as it is (mean 0, scale 1).
+    classifier: HeadMember
     _merged: dict[int, dict[str, np.ndarray]] = field(default_factory=dict, repr=False)
 
     def merged(self, base: Mapping[str, np.ndarray], first: int
@@ -92,12 +91,6 @@ class Member:
                     w[p + name] = self.full[f"{i}.{name}"].astype(np.float32)
                 self._merged[i] = w
         return self._merged
-
-    def logits(self, pooled_states: np.ndarray, scalars: np.ndarray) -> np.ndarray:
-        z = np.concatenate([pooled_states, (np.atleast_2d(scalars) - self.mu) / self.sd], 1)
-        return np.tanh(z @ self.w1 + self.b1) @ self.w2 + self.b2
-
-    _ARRAYS = ("mu", "sd", "w1", "b1", "w2", "b2")
 
 
 @dataclass
@@ -154,8 +147,9 @@ class TunedHead:
             return np.zeros((0, 3))
         sc = np.asarray(scalars, dtype=np.float64)
         x, mask = self.lower_states(encoder, segments, lower)
-        return np.mean([softmax(m.logits(self.member_features(m, encoder, x, mask), sc))
-                        for m in self.members], axis=0)
+        return np.mean([softmax(m.classifier.logits(np.concatenate(
+            [self.member_features(m, encoder, x, mask), np.atleast_2d(sc)], 1)))
+            for m in self.members], axis=0)
 
     # ---- persistence --------------------------------------------------------------------
     def save(self, path: str | Path) -> None:
@@ -166,8 +160,8 @@ class TunedHead:
                 arrays[f"m{j}/lora_b:{k}"] = b.astype(np.float32)
             for k, v in m.full.items():
                 arrays[f"m{j}/full:{k}"] = v.astype(np.float32)
-            for k in Member._ARRAYS:
-                arrays[f"m{j}/{k}"] = getattr(m, k).astype(np.float32)
+            for k in _CLASSIFIER:
+                arrays[f"m{j}/{k}"] = getattr(m.classifier, k).astype(np.float32)
         meta = dict(self.meta, layout=LAYOUT, first=self.first, members=len(self.members))
         arrays["meta"] = np.frombuffer(json.dumps(meta, sort_keys=True).encode(), dtype=np.uint8)
         with open(path, "wb") as fh:
@@ -207,7 +201,7 @@ class TunedHead:
                             for k in z.files if k.startswith(pre + "lora_a:")}
                     full = {k[len(pre) + 5:]: z[k].astype(np.float32)
                             for k in z.files if k.startswith(pre + "full:")}
-                    rest = [z[pre + k].astype(np.float64) for k in Member._ARRAYS]
+                    clf = HeadMember(*(z[pre + k].astype(np.float64) for k in _CLASSIFIER))
                     missing = [f"m{j} {i}.{t}" for i in range(first, N_LAYERS)
                                for t in LORA_TARGETS if f"{i}.{t}" not in lora]
                     missing += [f"m{j} {i}.{t}" for i in range(first, N_LAYERS)
@@ -215,7 +209,12 @@ class TunedHead:
                     if missing:
                         raise LanguageError(f"{where}: tuned head lacks {missing[:3]}; rebuild "
                                             "it with scripts/train_polarity_tuned.py")
-                    members.append(Member(lora, full, *rest))
+                    if not clf.mu.shape == clf.sd.shape == (clf.w1.shape[0],):
+                        raise LanguageError(f"{where}: member {j}'s classifier has "
+                                            f"{clf.mu.shape} scales for {clf.w1.shape[0]} "
+                                            "inputs; rebuild it with "
+                                            "scripts/train_polarity_tuned.py")
+                    members.append(Member(lora, full, clf))
         except (OSError, KeyError, ValueError, EOFError) as exc:
             raise LanguageError(f"{where}: not a tuned polarity head ({exc}); reinstall "
                                 "bimnav or rebuild it with scripts/train_polarity_tuned.py"
